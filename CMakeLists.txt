@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(densa VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DENSA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DENSA_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(DENSA_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(DENSA_SANITIZE "" CACHE STRING "Sanitizers: '', 'address;undefined' or 'thread'")
+
+# Warnings on for our own code; third-party headers come in as SYSTEM includes.
+add_library(densa_warnings INTERFACE)
+target_compile_options(densa_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion)
+
+if(DENSA_SANITIZE)
+  string(REPLACE ";" "," _san "${DENSA_SANITIZE}")
+  add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${_san})
+endif()
+
+find_package(OpenMP REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
+  FiltersCore FiltersSources FiltersGeneral RenderingCore RenderingOpenGL2 RenderingFreeType
+  RenderingAnnotation IOImage IOXML IOCore)
+
+add_subdirectory(engine)
+add_subdirectory(io)
+add_subdirectory(render)
+add_subdirectory(app)
+
+if(DENSA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(DENSA_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

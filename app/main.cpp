@@ -1,0 +1,59 @@
+// densa — sheared dense suspensions of frictional, active spheres. The entry point only parses
+// the command line and maps errors to exit codes (SPEC §3); the work is in app/commands.cpp.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "app/render_hook.hpp"
+#include "engine/errors.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"densa: sheared dense suspensions of frictional and active spheres"};
+  app.require_subcommand(1);
+  int exit_code = 0;
+
+  densa::app::RunArgs run;
+  auto* run_cmd = app.add_subcommand("run", "run one simulation from a TOML config");
+  run_cmd->add_option("config", run.config, "config file (TOML)")->required();
+  run_cmd->add_option("--set", run.overrides, "override a key: section.key=value (repeatable)");
+  run_cmd->add_option("--out", run.out, "output directory (overrides output.dir)");
+  run_cmd->add_option("--threads", run.threads, "OpenMP threads (overrides run.threads)");
+  run_cmd->add_flag("--force", run.force, "accept a time step beyond the stability limit");
+
+  densa::app::ResumeArgs resume;
+  double resume_strain = -1.0;
+  auto* resume_cmd = app.add_subcommand("resume", "continue a run from DIR/checkpoint.bin");
+  resume_cmd->add_option("dir", resume.dir, "run directory")->required();
+  auto* strain_opt = resume_cmd->add_option("--strain", resume_strain, "new total strain");
+  resume_cmd->add_option("--threads", resume.threads, "OpenMP threads");
+
+  densa::app::register_extra_commands(app, exit_code);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    if (run_cmd->parsed()) return densa::app::run_command(run, densa::app::render_hook());
+    if (resume_cmd->parsed()) {
+      if (strain_opt->count() > 0) resume.strain = resume_strain;
+      return densa::app::resume_command(resume, densa::app::render_hook());
+    }
+    return exit_code;
+  } catch (const densa::InputError& e) {
+    std::cerr << "densa: error: " << e.what() << "\n";
+    return 2;
+  } catch (const densa::PhysicsError& e) {
+    std::cerr << "densa: run failed: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "densa: error: " << e.what() << "\n";
+    return 2;
+  }
+}

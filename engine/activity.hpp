@@ -1,0 +1,41 @@
+// Run-and-tumble activity (SPEC §1 item 4): round(C_a N) particles, chosen once from the seed,
+// each pushed by F_a e_i; e_i is uniform on the sphere and redrawn every tau_p. Particle i's
+// clock has phase p_i (uniform in [0,1) or 0 if synchronous), so its tumble index at time t is
+//   k_i(t) = floor((t - t_on)/tau_p + p_i),
+// and e_i = unit_vector(seed, i, k_i). Stateless: a restart or another thread count gives the
+// same directions.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/parameters.hpp"
+#include "engine/vec3.hpp"
+
+namespace densa::engine {
+
+class Activity {
+ public:
+  Activity() = default;
+  Activity(const ActiveParams& p, std::uint64_t seed, double shear_rate);
+
+  // Marks the active particles (by id) in `active`, size N.
+  std::vector<std::uint8_t> choose_active(std::size_t n) const;
+
+  bool enabled() const { return force_ > 0.0 && fraction_ > 0.0; }
+  bool on_at(double time) const { return enabled() && time >= start_time_; }
+  double force() const { return force_; }
+  double start_time() const { return start_time_; }
+  std::int64_t tumble_index(std::int64_t id, double time) const;
+  Vec3 direction(std::int64_t id, double time) const;
+
+ private:
+  double fraction_ = 0.0;
+  double force_ = 0.0;
+  double persistence_ = 1.0;
+  double start_time_ = 0.0;
+  bool synchronous_ = false;
+  std::uint64_t seed_ = 0;
+};
+
+}  // namespace densa::engine

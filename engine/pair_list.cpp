@@ -1,0 +1,105 @@
+#include "engine/pair_list.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace densa::engine {
+
+namespace {
+std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
+}
+}  // namespace
+
+void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const PairCutoff& cutoff,
+                     double max_radius) {
+  // Carry the history of every pair with a nonzero spring, keyed by ids.
+  std::vector<std::pair<std::uint64_t, Vec3>> carried;
+  for (std::size_t k = 0; k < i_.size(); ++k) {
+    const Vec3& xi = history_[k];
+    if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0) {
+      // A pair key of ids; the spring belongs to (first, second) so orient it by id order.
+      const bool flipped = p.id[i_[k]] > p.id[j_[k]];
+      carried.emplace_back(pair_key(p.id[i_[k]], p.id[j_[k]]), flipped ? -xi : xi);
+    }
+  }
+  std::sort(carried.begin(), carried.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+
+  const std::size_t n = p.size();
+  const double search = cutoff.list_distance(max_radius, max_radius);
+  cells_.build(p.position, box, search);
+  count_.assign(n + 1, 0);
+
+  auto visit = [&](std::size_t i, auto&& emit) {
+    const Vec3 ri = p.position[i];
+    const double ai = p.radius[i];
+    cells_.for_each_candidate(ri, box, [&](std::uint32_t j) {
+      if (j <= i) return;
+      const double rc = cutoff.list_distance(ai, p.radius[j]);
+      const Vec3 d = box.minimum_image(ri, p.position[j]).r;
+      if (norm2(d) < rc * rc) emit(j);
+    });
+  };
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t c = 0;
+    visit(i, [&](std::uint32_t) { ++c; });
+    count_[i + 1] = c;
+  }
+  for (std::size_t i = 0; i < n; ++i) count_[i + 1] += count_[i];
+  const std::size_t npairs = count_[n];
+  i_.resize(npairs);
+  j_.resize(npairs);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t at = count_[i];
+    visit(i, [&](std::uint32_t j) {
+      i_[at] = static_cast<std::uint32_t>(i);
+      j_[at] = j;
+      ++at;
+    });
+  }
+
+  history_.assign(npairs, Vec3{});
+  if (!carried.empty()) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < npairs; ++k) {
+      const std::int64_t a = p.id[i_[k]], b = p.id[j_[k]];
+      const std::uint64_t key = pair_key(a, b);
+      auto it = std::lower_bound(carried.begin(), carried.end(), key,
+                                 [](const auto& e, std::uint64_t v) { return e.first < v; });
+      if (it != carried.end() && it->first == key) history_[k] = a > b ? -it->second : it->second;
+    }
+  }
+  build_incidence(n);
+  ++builds_;
+}
+
+void PairList::build_incidence(std::size_t n) {
+  incident_start_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < i_.size(); ++k) {
+    ++incident_start_[i_[k] + 1];
+    ++incident_start_[j_[k] + 1];
+  }
+  for (std::size_t k = 0; k < n; ++k) incident_start_[k + 1] += incident_start_[k];
+  incident_.resize(2 * i_.size());
+  std::vector<std::uint32_t> fill(incident_start_.begin(), incident_start_.end() - 1);
+  for (std::size_t k = 0; k < i_.size(); ++k) {
+    incident_[fill[i_[k]]++] = static_cast<std::uint32_t>(2 * k);
+    incident_[fill[j_[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+  }
+}
+
+void PairList::assign(std::vector<std::uint32_t> i, std::vector<std::uint32_t> j,
+                      std::vector<Vec3> xi, std::size_t n_particles, std::int64_t builds) {
+  i_ = std::move(i);
+  j_ = std::move(j);
+  history_ = std::move(xi);
+  builds_ = builds;
+  build_incidence(n_particles);
+}
+
+}  // namespace densa::engine

@@ -1,0 +1,60 @@
+// The Verlet half list of interacting pairs with its per-pair contact history, and the
+// incidence lists that let every particle sum its own pairs in a fixed order (no atomics,
+// results independent of the thread count). History (the tangential spring xi) is keyed by
+// particle ids, so it survives rebuilds, sorting and periodic wrapping.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/cell_list.hpp"
+#include "engine/lees_edwards_box.hpp"
+#include "engine/particle_store.hpp"
+
+namespace densa::engine {
+
+struct PairCutoff {
+  double lubrication_h_cut = 0.0;  // extra gap h_cut * a' (0 without lubrication)
+  double skin = 0.0;
+  // Largest centre distance at which i and j can interact before the next rebuild.
+  double list_distance(double ai, double aj) const {
+    const double a_min = ai < aj ? ai : aj;
+    return ai + aj + lubrication_h_cut * a_min + skin;
+  }
+};
+
+class PairList {
+ public:
+  // Rebuilds the list for the current positions; history of surviving pairs is carried over.
+  void build(const ParticleStore& p, const LeesEdwardsBox& box, const PairCutoff& cutoff,
+             double max_radius);
+
+  std::size_t size() const { return i_.size(); }
+  const std::vector<std::uint32_t>& first() const { return i_; }
+  const std::vector<std::uint32_t>& second() const { return j_; }
+  std::vector<Vec3>& history() { return history_; }
+  const std::vector<Vec3>& history() const { return history_; }
+
+  // Pairs touching particle k: entries incident()[incident_start()[k] .. incident_start()[k+1]),
+  // each entry = 2*pair + side (side 0: k is first, 1: k is second), in increasing pair order.
+  const std::vector<std::uint32_t>& incident_start() const { return incident_start_; }
+  const std::vector<std::uint32_t>& incident() const { return incident_; }
+
+  std::int64_t builds() const { return builds_; }
+
+  // Replace the whole list (checkpoint restore); rebuilds the incidence lists.
+  void assign(std::vector<std::uint32_t> i, std::vector<std::uint32_t> j, std::vector<Vec3> xi,
+              std::size_t n_particles, std::int64_t builds);
+
+ private:
+  void build_incidence(std::size_t n_particles);
+
+  CellList cells_;
+  std::vector<std::uint32_t> i_, j_;
+  std::vector<Vec3> history_;
+  std::vector<std::uint32_t> incident_start_, incident_;
+  std::vector<std::uint32_t> count_;
+  std::int64_t builds_ = 0;
+};
+
+}  // namespace densa::engine

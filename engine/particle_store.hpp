@@ -1,0 +1,32 @@
+// Structure-of-arrays particle store (STYLE: Cabana). One owner; every per-particle field is a
+// named array; permute() reorders all of them together (the spatial sort uses it).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/vec3.hpp"
+
+namespace densa::engine {
+
+struct ParticleStore {
+  std::vector<Vec3> position;      // in [0, L)^3
+  std::vector<Vec3> velocity;      // lab-frame velocity u_i
+  std::vector<Vec3> omega;         // angular velocity
+  std::vector<Vec3> force;         // total force of the last evaluation
+  std::vector<Vec3> torque;        // total torque of the last evaluation
+  std::vector<Vec3> displacement;  // sum of u dt since the last neighbour build
+  std::vector<double> radius;
+  std::vector<double> mass;
+  std::vector<double> inertia;
+  std::vector<std::int64_t> id;    // stable id, 0..N-1, survives sorting
+  std::vector<std::int32_t> type;  // size class: 0 small, 1 large
+  std::vector<std::uint8_t> active;
+
+  std::size_t size() const { return position.size(); }
+  void resize(std::size_t n);
+  // new[k] = old[order[k]] for every field.
+  void permute(const std::vector<std::uint32_t>& order);
+};
+
+}  // namespace densa::engine

@@ -1,0 +1,228 @@
+#include "engine/simulation.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "engine/errors.hpp"
+#include "engine/packing.hpp"
+#include "engine/time_step.hpp"
+
+namespace densa::engine {
+
+void Simulation::validate(const Parameters& p) {
+  auto positive = [](double v, const char* key) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw InputError(fmt::format("{} must be positive (got {})", key, v));
+  };
+  auto non_negative = [](double v, const char* key) {
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw InputError(fmt::format("{} must be >= 0 (got {})", key, v));
+  };
+  if (p.system.n <= 0) throw InputError(fmt::format("system.n must be positive (got {})", p.system.n));
+  if (p.system.n > 100'000'000) throw InputError("system.n is larger than 1e8");
+  if (!(p.system.phi > 0.0) || p.system.phi >= 0.74)
+    throw InputError(fmt::format("system.phi must be in (0, 0.74) (got {})", p.system.phi));
+  positive(p.system.radius_small, "system.radii[0]");
+  positive(p.system.radius_large, "system.radii[1]");
+  positive(p.system.density, "system.density");
+  if (!(p.system.fraction_small >= 0.0 && p.system.fraction_small <= 1.0))
+    throw InputError("system.fractions must be in [0, 1]");
+  positive(p.fluid.viscosity, "fluid.viscosity");
+  positive(p.contact.kn, "contact.kn");
+  non_negative(p.contact.kt, "contact.kt");
+  non_negative(p.contact.friction, "contact.friction");
+  positive(p.lubrication.h_cut, "lubrication.h_cut");
+  positive(p.lubrication.h_min, "lubrication.h_min");
+  if (p.lubrication.h_min >= p.lubrication.h_cut)
+    throw InputError("lubrication.h_min must be smaller than lubrication.h_cut");
+  non_negative(p.shear.rate, "shear.rate");
+  non_negative(p.shear.strain, "shear.strain");
+  if (!(p.active.fraction >= 0.0 && p.active.fraction <= 1.0))
+    throw InputError("active.fraction must be in [0, 1]");
+  non_negative(p.active.force, "active.force");
+  positive(p.active.persistence, "active.persistence");
+  non_negative(p.active.start_strain, "active.start_strain");
+  if (p.active.phase != "random" && p.active.phase != "synchronous")
+    throw InputError("active.phase must be \"random\" or \"synchronous\" (got \"" +
+                     p.active.phase + "\")");
+  non_negative(p.run.dt, "run.dt");
+  positive(p.run.skin, "run.skin");
+  positive(p.run.max_overlap, "run.max_overlap");
+  if (p.run.threads < 0) throw InputError("run.threads must be >= 0");
+  if (p.run.sort_every < 0) throw InputError("run.sort_every must be >= 0");
+  if (p.run.dt > 0.0 && !p.run.force) {
+    const double limit = stable_time_step_limit(p);
+    if (p.run.dt > limit)
+      throw InputError(fmt::format(
+          "run.dt = {} is beyond the stability limit {:.3g} for these parameters (contact, "
+          "lubrication and drag time scales); pass run.force = true (or --force) to run anyway",
+          p.run.dt, limit));
+  }
+  const double L = box_length_for(p.system);
+  const double a_max = std::max(p.system.radius_small, p.system.radius_large);
+  const double reach = 2 * a_max + p.lubrication.h_cut * a_max + p.run.skin;
+  if (2.0 * reach >= L)
+    throw InputError(fmt::format(
+        "system.n = {} is too small: the box side {:.3g} must exceed twice the interaction "
+        "range {:.3g}",
+        p.system.n, L, reach));
+}
+
+Simulation::Simulation(const Parameters& p) : params_(p) {
+  validate(p);
+  const PackingResult pack = make_packing(p.system, particles_);
+  box_ = LeesEdwardsBox(pack.box_length, p.shear.rate);
+  // Start moving with the fluid: u = U(r), w = Omega.
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    particles_.velocity[i] = box_.flow_velocity(particles_.position[i]);
+    particles_.omega[i] = box_.flow_vorticity();
+  }
+  activity_ = Activity(p.active, static_cast<std::uint64_t>(p.system.seed), p.shear.rate);
+  const auto active = activity_.choose_active(particles_.size());
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    particles_.active[i] = active[static_cast<std::size_t>(particles_.id[i])];
+  dt_ = p.run.dt > 0.0 ? p.run.dt : default_time_step(p);
+  forces_ = ForceCompute(p);
+  cutoff_ = PairCutoff{p.lubrication.enabled ? p.lubrication.h_cut : 0.0,
+                       p.run.skin * std::min(p.system.radius_small, p.system.radius_large)};
+  max_radius_ = std::max(p.system.radius_small, p.system.radius_large);
+  refresh();
+}
+
+Simulation::Simulation(const Parameters& p, ParticleStore particles, double box_length)
+    : params_(p), particles_(std::move(particles)), box_(box_length, p.shear.rate) {
+  activity_ = Activity(p.active, static_cast<std::uint64_t>(p.system.seed), p.shear.rate);
+  dt_ = p.run.dt > 0.0 ? p.run.dt : default_time_step(p);
+  forces_ = ForceCompute(p);
+  cutoff_ = PairCutoff{p.lubrication.enabled ? p.lubrication.h_cut : 0.0,
+                       p.run.skin * std::min(p.system.radius_small, p.system.radius_large)};
+  max_radius_ = 0.0;
+  for (double a : particles_.radius) max_radius_ = std::max(max_radius_, a);
+}
+
+void Simulation::set_clock(double time, std::int64_t step) {
+  time_ = time;
+  step_ = step;
+  box_.set_strain(strain());
+}
+
+void Simulation::refresh() {
+  rebuild_neighbors();
+  const double t0 = omp_get_wtime();
+  last_stats_ = forces_.compute(particles_, pairs_, box_, activity_, time_, dt_);
+  timers_.pair += forces_.pair_seconds;
+  timers_.reduce += forces_.reduce_seconds;
+  forces_.pair_seconds = forces_.reduce_seconds = 0.0;
+  (void)t0;
+}
+
+bool Simulation::needs_rebuild() const {
+  // A pair separation changes by the non-affine displacements of both particles plus the
+  // affine part rate * r_y * t (|r_y| below the list distance): rebuild before the sum can
+  // exceed the skin.
+  double m2 = 0.0;
+  const auto& disp = particles_.displacement;
+  const std::size_t n = disp.size();
+#pragma omp parallel for schedule(static) reduction(max : m2)
+  for (std::size_t i = 0; i < n; ++i) m2 = std::max(m2, norm2(disp[i]));
+  const double affine = params_.shear.rate * cutoff_.list_distance(max_radius_, max_radius_) *
+                        (time_ - build_time_);
+  return 2.0 * std::sqrt(m2) + affine > cutoff_.skin;
+}
+
+void Simulation::spatial_sort() {
+  // Order particles by cell (x-major), so that pairs and particles near in space are near in
+  // memory. Deterministic: a stable sort by cell index.
+  CellList cells;
+  cells.build(particles_.position, box_, cutoff_.list_distance(max_radius_, max_radius_));
+  const auto& order = cells.sorted();
+  particles_.permute(order);
+}
+
+void Simulation::rebuild_neighbors() {
+  const double t0 = omp_get_wtime();
+  const auto builds = pairs_.builds();
+  if (params_.run.sort_every > 0 && builds % params_.run.sort_every == 0) spatial_sort();
+  pairs_.build(particles_, box_, cutoff_, max_radius_);
+  for (auto& d : particles_.displacement) d = Vec3{};
+  build_time_ = time_;
+  timers_.neighbor += omp_get_wtime() - t0;
+}
+
+void Simulation::check_health(const ForceStats& s) {
+  if (s.finite && s.max_overlap <= params_.run.max_overlap) return;
+  // Find the offending pair for the diagnostic (serial, only on failure).
+  const auto& pf = forces_.pair_forces();
+  std::int64_t worst = -1;
+  double worst_overlap = -1.0;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const auto i = pairs_.first()[k], j = pairs_.second()[k];
+    const double ov = pf.normal[k] / params_.contact.kn /
+                      std::min(particles_.radius[i], particles_.radius[j]);
+    const bool bad = !std::isfinite(pf.hydro[k].x + pf.contact[k].x);
+    if (bad || ov > worst_overlap) {
+      worst_overlap = bad ? 1e300 : ov;
+      worst = static_cast<std::int64_t>(k);
+      if (bad) break;
+    }
+  }
+  std::string pair = "none";
+  if (worst >= 0) {
+    const auto k = static_cast<std::size_t>(worst);
+    const auto i = pairs_.first()[k], j = pairs_.second()[k];
+    const Vec3 ri = particles_.position[i], rj = particles_.position[j];
+    pair = fmt::format("particles {} and {} at ({:.6g}, {:.6g}, {:.6g}) and ({:.6g}, {:.6g}, {:.6g})",
+                       particles_.id[i], particles_.id[j], ri.x, ri.y, ri.z, rj.x, rj.y, rj.z);
+  }
+  if (!s.finite)
+    throw PhysicsError(fmt::format("non-finite force at step {} (strain {:.6g}); worst pair: {}",
+                                   step_, strain(), pair));
+  throw PhysicsError(fmt::format(
+      "overlap explosion at step {} (strain {:.6g}): max overlap {:.4g} a' > run.max_overlap "
+      "= {:.4g}; pair: {}. Reduce run.dt or check the stiffness.",
+      step_, strain(), s.max_overlap, params_.run.max_overlap, pair));
+}
+
+void Simulation::step() {
+  const double t0 = omp_get_wtime();
+  ParticleStore& p = particles_;
+  const std::size_t n = p.size();
+  const double half = 0.5 * dt_;
+  const double rate = params_.shear.rate;
+  // Next clock first: the box offset at t(n+1) is used by wrap() and the forces.
+  ++step_;
+  time_ = static_cast<double>(step_) * dt_;
+  box_.set_strain(strain());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += (half / p.mass[i]) * p.force[i];
+    p.omega[i] += (half / p.inertia[i]) * p.torque[i];
+    // Non-affine displacement (for the skin criterion): (u - rate y x) dt.
+    Vec3 na = p.velocity[i];
+    na.x -= rate * p.position[i].y;
+    p.displacement[i] += dt_ * na;
+    p.position[i] += dt_ * p.velocity[i];
+    box_.wrap(p.position[i], p.velocity[i]);
+  }
+  const double t1 = omp_get_wtime();
+  timers_.integrate += t1 - t0;
+  if (needs_rebuild()) rebuild_neighbors();
+  last_stats_ = forces_.compute(p, pairs_, box_, activity_, time_, dt_);
+  timers_.pair += forces_.pair_seconds;
+  timers_.reduce += forces_.reduce_seconds;
+  forces_.pair_seconds = forces_.reduce_seconds = 0.0;
+  check_health(last_stats_);
+  const double t2 = omp_get_wtime();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += (half / p.mass[i]) * p.force[i];
+    p.omega[i] += (half / p.inertia[i]) * p.torque[i];
+  }
+  timers_.integrate += omp_get_wtime() - t2;
+}
+
+}  // namespace densa::engine

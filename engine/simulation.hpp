@@ -1,0 +1,94 @@
+// The system and its time stepping: particle store, Lees–Edwards box, pair list, forces,
+// activity. One step is velocity-Verlet with the velocity-dependent forces evaluated at the
+// half-step velocities (SPEC §1 "Dynamics"):
+//   u(n+1/2) = u(n) + dt/2 F(n)/m,         w(n+1/2) = w(n) + dt/2 T(n)/I
+//   r(n+1)   = r(n) + dt u(n+1/2)           (wrapped through the Lees–Edwards box)
+//   F(n+1)   = F(r(n+1), u(n+1/2), w(n+1/2), t(n+1))
+//   u(n+1)   = u(n+1/2) + dt/2 F(n+1)/m,    w(n+1) = w(n+1/2) + dt/2 T(n+1)/I
+// A drag-like force -c u is then integrated stably for c dt / m < 2.
+#pragma once
+
+#include <cstdint>
+
+#include "engine/activity.hpp"
+#include "engine/force_compute.hpp"
+#include "engine/kernel_timers.hpp"
+#include "engine/lees_edwards_box.hpp"
+#include "engine/pair_list.hpp"
+#include "engine/parameters.hpp"
+#include "engine/particle_store.hpp"
+
+namespace densa::engine {
+
+class Simulation {
+ public:
+  // Builds the packing and the initial state (affine velocities, rotation with the fluid).
+  // Throws InputError for impossible parameters (see validate()).
+  explicit Simulation(const Parameters& p);
+  // For tests and checkpoints: an empty simulation to be filled by hand; call
+  // finish_setup() afterwards.
+  Simulation(const Parameters& p, ParticleStore particles, double box_length);
+
+  static void validate(const Parameters& p);  // InputError naming the key
+
+  void step();
+  void run_steps(std::int64_t n) {
+    for (std::int64_t k = 0; k < n; ++k) step();
+  }
+
+  // Rebuild pair list (and possibly sort) now, then evaluate forces for the current state.
+  void refresh();
+
+  double time() const { return time_; }
+  double strain() const { return params_.shear.rate * time_; }
+  std::int64_t step_count() const { return step_; }
+  double dt() const { return dt_; }
+
+  const Parameters& params() const { return params_; }
+  ParticleStore& particles() { return particles_; }
+  const ParticleStore& particles() const { return particles_; }
+  const LeesEdwardsBox& box() const { return box_; }
+  PairList& pairs() { return pairs_; }
+  const PairList& pairs() const { return pairs_; }
+  const ForceCompute& forces() const { return forces_; }
+  const Activity& activity() const { return activity_; }
+  const ForceStats& last_force_stats() const { return last_stats_; }
+  KernelTimers& timers() { return timers_; }
+  const KernelTimers& timers() const { return timers_; }
+  std::int64_t neighbor_builds() const { return pairs_.builds(); }
+
+  // A resumed run may change only its length, thread count and outputs.
+  void set_target_params(const Parameters& p) {
+    params_.shear.strain = p.shear.strain;
+    params_.run.threads = p.run.threads;
+    params_.output = p.output;
+  }
+  // Restore the clock (checkpoints): time, step and the Lees–Edwards offset follow.
+  void set_clock(double time, std::int64_t step);
+  // Time since the last neighbour build (for the skin criterion); saved in checkpoints.
+  double time_since_build() const { return time_ - build_time_; }
+  void set_build_time(double t) { build_time_ = t; }
+
+ private:
+  void check_health(const ForceStats& s);
+  bool needs_rebuild() const;
+  void rebuild_neighbors();
+  void spatial_sort();
+
+  Parameters params_;
+  ParticleStore particles_;
+  LeesEdwardsBox box_;
+  PairList pairs_;
+  PairCutoff cutoff_;
+  ForceCompute forces_;
+  Activity activity_;
+  ForceStats last_stats_;
+  KernelTimers timers_;
+  double dt_ = 0.0;
+  double time_ = 0.0;
+  double build_time_ = 0.0;
+  double max_radius_ = 0.0;
+  std::int64_t step_ = 0;
+};
+
+}  // namespace densa::engine

@@ -1,0 +1,39 @@
+#include "engine/stress.hpp"
+
+#include <cmath>
+
+namespace densa::engine {
+
+StressParts compute_stress(const Simulation& sim) {
+  StressParts s;
+  const auto& p = sim.particles();
+  const auto& box = sim.box();
+  const auto& pairs = sim.pairs();
+  const auto& pf = sim.forces().pair_forces();
+  const double inv_v = 1.0 / box.volume();
+  // Serial sums in pair order: the same for any thread count.
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (pf.state[k] == kPairApart) continue;
+    const auto i = pairs.first()[k], j = pairs.second()[k];
+    const Vec3 r = box.minimum_image(p.position[i], p.position[j]).r;
+    add_outer(s.contact, r, pf.contact[k], -inv_v);
+    add_outer(s.hydro, r, pf.hydro[k], -inv_v);
+  }
+  double sum_a3 = 0.0;
+  for (double a : p.radius) sum_a3 += a * a * a;
+  const double eta = sim.params().fluid.viscosity;
+  const double rate = sim.params().shear.rate;
+  const double d = inv_v * (20.0 / 3.0) * M_PI * eta * sum_a3 * 0.5 * rate;
+  s.drag.t[0][1] = s.drag.t[1][0] = d;
+  const auto& act = sim.activity();
+  if (act.on_at(sim.time())) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!p.active[i]) continue;
+      const Vec3 f = act.force() * act.direction(p.id[i], sim.time());
+      add_outer(s.active, f, p.position[i], -inv_v);
+    }
+  }
+  return s;
+}
+
+}  // namespace densa::engine

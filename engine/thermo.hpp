@@ -1,0 +1,36 @@
+// One row of thermo output: the rheology and microstructure of SPEC §2 for the current state.
+//   eta_r = 1 + (sigma^c + sigma^h + sigma^d)_xy / (eta_f rate), eta_r_contact = sigma^c_xy/(eta_f
+//   rate), eta_r_hydro = (sigma^h + sigma^d)_xy/(eta_f rate) (lubrication + drag);
+//   sigma_xy = eta_f rate eta_r (total shear stress); P = -tr(sigma^c + sigma^h)/3;
+//   N1 = s_xx - s_yy, N2 = s_yy - s_zz of sigma^c + sigma^h; mu = sigma_xy / P; J = eta_f rate/P;
+//   z = 2 N_contacts / N; n_fc = z if mu_p > 0 else 0 (frictional contacts per particle);
+//   sliding = fraction of contacts at the Coulomb limit; theta_s (engine/suspension_temperature).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+
+namespace densa::engine {
+
+struct ThermoSample {
+  double strain = 0, time = 0;
+  double eta_r = 0, eta_r_contact = 0, eta_r_hydro = 0;
+  double sigma_xy = 0, pressure = 0, mu = 0, J = 0, N1 = 0, N2 = 0;
+  double z = 0, n_fc = 0, sliding_fraction = 0, theta_s = 0, max_overlap = 0;
+  double sigma_active_xy = 0, pressure_active = 0;
+  double nonaffine_momentum = 0;  // |sum m_i (u_i - rate y_i x)| / sum m_i
+};
+
+// Column names in CSV order, and the value of column k.
+const std::vector<std::string>& thermo_columns();
+double thermo_value(const ThermoSample& s, std::size_t column);
+double& thermo_field(ThermoSample& s, std::size_t column);
+
+ThermoSample compute_thermo(const Simulation& sim);
+
+// Non-affine velocities u_i - rate y_i x of every particle.
+std::vector<Vec3> nonaffine_velocities(const Simulation& sim);
+
+}  // namespace densa::engine

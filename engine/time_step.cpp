@@ -1,0 +1,45 @@
+#include "engine/time_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/pair_kernels.hpp"
+
+namespace densa::engine {
+
+namespace {
+double sphere_mass(double density, double a) { return 4.0 / 3.0 * M_PI * density * a * a * a; }
+}  // namespace
+
+TimeScales time_scales(const Parameters& p) {
+  TimeScales t;
+  const double as = std::min(p.system.radius_small, p.system.radius_large);
+  const double ms = sphere_mass(p.system.density, as);
+  t.contact = M_PI * std::sqrt(0.5 * ms / p.contact.kn);
+  t.drag = ms / (6.0 * M_PI * p.fluid.viscosity * as);
+  t.lubrication = 1e300;
+  if (p.lubrication.enabled) {
+    const double radii[2] = {p.system.radius_small, p.system.radius_large};
+    for (double ai : radii)
+      for (double aj : radii) {
+        const double mi = sphere_mass(p.system.density, ai), mj = sphere_mass(p.system.density, aj);
+        const double m_red = mi * mj / (mi + mj);
+        const double h = p.lubrication.h_min * std::min(ai, aj);
+        const double xa = lubrication_squeeze_prefactor(p.fluid.viscosity, ai, aj) / h;
+        t.lubrication = std::min(t.lubrication, m_red / xa);
+      }
+  }
+  return t;
+}
+
+double default_time_step(const Parameters& p) {
+  const TimeScales t = time_scales(p);
+  return 0.45 * std::min({t.contact / 10.0, t.lubrication, t.drag});
+}
+
+double stable_time_step_limit(const Parameters& p) {
+  const TimeScales t = time_scales(p);
+  return std::min({t.contact / 5.0, 0.8 * t.lubrication, t.drag});
+}
+
+}  // namespace densa::engine

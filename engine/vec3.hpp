@@ -1,0 +1,70 @@
+// A small 3-vector for the physics kernels (value type, no allocation, inlines everywhere).
+#pragma once
+
+#include <cmath>
+
+namespace densa::engine {
+
+struct Vec3 {
+  double x = 0.0, y = 0.0, z = 0.0;
+
+  constexpr Vec3() = default;
+  constexpr Vec3(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
+
+  constexpr Vec3& operator+=(const Vec3& o) {
+    x += o.x;
+    y += o.y;
+    z += o.z;
+    return *this;
+  }
+  constexpr Vec3& operator-=(const Vec3& o) {
+    x -= o.x;
+    y -= o.y;
+    z -= o.z;
+    return *this;
+  }
+  constexpr Vec3& operator*=(double s) {
+    x *= s;
+    y *= s;
+    z *= s;
+    return *this;
+  }
+  constexpr double operator[](int a) const { return a == 0 ? x : (a == 1 ? y : z); }
+};
+
+constexpr Vec3 operator+(Vec3 a, const Vec3& b) { return a += b; }
+constexpr Vec3 operator-(Vec3 a, const Vec3& b) { return a -= b; }
+constexpr Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
+constexpr Vec3 operator*(double s, Vec3 a) { return a *= s; }
+constexpr Vec3 operator*(Vec3 a, double s) { return a *= s; }
+constexpr double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+constexpr double norm2(const Vec3& a) { return dot(a, a); }
+inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+
+// 3x3 tensor, row-major: t[a][b] = sum r_a F_b.
+struct Tensor3 {
+  double t[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  Tensor3& operator+=(const Tensor3& o) {
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) t[a][b] += o.t[a][b];
+    return *this;
+  }
+  Tensor3& operator*=(double s) {
+    for (auto& row : t)
+      for (double& v : row) v *= s;
+    return *this;
+  }
+  double trace() const { return t[0][0] + t[1][1] + t[2][2]; }
+};
+
+inline void add_outer(Tensor3& m, const Vec3& r, const Vec3& f, double scale) {
+  const double rv[3] = {r.x, r.y, r.z};
+  const double fv[3] = {f.x, f.y, f.z};
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) m.t[a][b] += scale * rv[a] * fv[b];
+}
+
+}  // namespace densa::engine

@@ -1,0 +1,47 @@
+// Velocity correlation of the non-affine velocities (SPEC §2, the paper's Fig. 3(c)):
+//   c(r) = sum_{i != j} u_i . u_j delta(|r_ij| - r) / sum_{i != j} delta(|r_ij| - r),
+// binned in r up to L/2 (Lees–Edwards minimum image), accumulated over samples; and its
+// length xi from a fit c(r) ~ A exp(-r/xi).
+#pragma once
+
+#include <vector>
+
+#include "engine/lees_edwards_box.hpp"
+#include "engine/vec3.hpp"
+
+namespace densa::engine {
+
+class VelocityCorrelation {
+ public:
+  VelocityCorrelation() = default;
+  VelocityCorrelation(double r_max, int bins) : r_max_(r_max), sum_(bins, 0.0), count_(bins, 0.0) {}
+
+  void add_sample(const std::vector<Vec3>& position, const std::vector<Vec3>& v,
+                  const LeesEdwardsBox& box);
+
+  int bins() const { return static_cast<int>(sum_.size()); }
+  double bin_centre(int b) const { return (b + 0.5) * r_max_ / bins(); }
+  double value(int b) const { return count_[b] > 0 ? sum_[b] / count_[b] : 0.0; }
+  double pair_count(int b) const { return count_[b]; }
+  int samples() const { return samples_; }
+  double mean_square() const { return samples_ > 0 ? msq_ / samples_ : 0.0; }
+
+  // Least-squares fit of ln c(r) = ln A - r/xi over the bins from r_min while c stays above
+  // `floor` times its first fitted value. Returns 0 when fewer than 3 bins qualify.
+  double fit_length(double r_min, double floor = 0.05) const;
+
+  // Raw accumulators (checkpoints).
+  std::vector<double>& sums() { return sum_; }
+  std::vector<double>& counts() { return count_; }
+  int& sample_count() { return samples_; }
+  double& mean_square_sum() { return msq_; }
+  double r_max() const { return r_max_; }
+
+ private:
+  double r_max_ = 1.0;
+  std::vector<double> sum_, count_;
+  int samples_ = 0;
+  double msq_ = 0.0;
+};
+
+}  // namespace densa::engine

@@ -1,0 +1,246 @@
+#include "io/checkpoint.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <fstream>
+
+#include "engine/errors.hpp"
+#include "io/config.hpp"
+
+namespace densa::io {
+
+namespace {
+
+constexpr char kMagic[8] = {'D', 'E', 'N', 'S', 'A', 'C', 'K', 'P'};
+constexpr std::uint32_t kEndianMark = 0x01020304;
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+class Writer {
+ public:
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    buf_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void put_vector(const std::vector<T>& v) {
+    put<std::uint64_t>(v.size());
+    if (!v.empty()) buf_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void put_string(const std::string& s) {
+    put<std::uint64_t>(s.size());
+    buf_ += s;
+  }
+  const std::string& bytes() const { return buf_; }
+
+ private:
+  std::string buf_;
+};
+
+class Reader {
+ public:
+  Reader(const std::string& buf, std::string file) : buf_(buf), file_(std::move(file)) {}
+  template <class T>
+  T get() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, buf_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return v;
+  }
+  template <class T>
+  std::vector<T> get_vector(std::uint64_t expected_max) {
+    const auto n = get<std::uint64_t>();
+    if (n > expected_max) corrupt("array length out of range");
+    need(n * sizeof(T));
+    std::vector<T> v(n);
+    if (n) std::memcpy(v.data(), buf_.data() + at_, n * sizeof(T));
+    at_ += n * sizeof(T);
+    return v;
+  }
+  std::string get_string() {
+    const auto n = get<std::uint64_t>();
+    need(n);
+    std::string s = buf_.substr(at_, n);
+    at_ += n;
+    return s;
+  }
+  bool done() const { return at_ == buf_.size(); }
+  [[noreturn]] void corrupt(const std::string& what) const {
+    throw InputError(fmt::format("checkpoint '{}' is corrupted: {}", file_, what));
+  }
+
+ private:
+  void need(std::uint64_t n) const {
+    if (n > buf_.size() - at_) corrupt("unexpected end of data");
+  }
+  const std::string& buf_;
+  std::string file_;
+  std::size_t at_ = 0;
+};
+
+}  // namespace
+
+void write_checkpoint(const std::filesystem::path& file, const engine::Simulation& sim,
+                      const RunState& state) {
+  const auto& p = sim.particles();
+  Writer w;
+  w.put_string(config_to_toml(sim.params()));
+  w.put<double>(sim.time());
+  w.put<std::int64_t>(sim.step_count());
+  w.put<double>(sim.dt());
+  w.put<double>(sim.time() - sim.time_since_build());
+  w.put<std::int64_t>(sim.neighbor_builds());
+  w.put<double>(sim.box().length());
+  w.put_vector(p.position);
+  w.put_vector(p.velocity);
+  w.put_vector(p.omega);
+  w.put_vector(p.force);
+  w.put_vector(p.torque);
+  w.put_vector(p.displacement);
+  w.put_vector(p.radius);
+  w.put_vector(p.mass);
+  w.put_vector(p.inertia);
+  w.put_vector(p.id);
+  w.put_vector(p.type);
+  w.put_vector(p.active);
+  w.put_vector(sim.pairs().first());
+  w.put_vector(sim.pairs().second());
+  w.put_vector(sim.pairs().history());
+  w.put<std::int64_t>(state.vtk_frames);
+  w.put<std::int64_t>(state.render_frames);
+  auto corr = state.correlation;
+  w.put<double>(corr.r_max());
+  w.put_vector(corr.sums());
+  w.put_vector(corr.counts());
+  w.put<std::int32_t>(corr.sample_count());
+  w.put<double>(corr.mean_square_sum());
+
+  const std::string& payload = w.bytes();
+  std::string out(kMagic, 8);
+  auto append = [&](auto v) { out.append(reinterpret_cast<const char*>(&v), sizeof(v)); };
+  append(kCheckpointVersion);
+  append(kEndianMark);
+  append(physics_hash(sim.params()));
+  append(static_cast<std::uint64_t>(payload.size()));
+  append(fnv1a(payload));
+  out += payload;
+
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw InputError(fmt::format("cannot write checkpoint '{}'", tmp.string()));
+  std::size_t done = 0;
+  while (done < out.size()) {
+    const ssize_t k = ::write(fd, out.data() + done, out.size() - done);
+    if (k <= 0) {
+      ::close(fd);
+      throw InputError(fmt::format("write failed for '{}'", tmp.string()));
+    }
+    done += static_cast<std::size_t>(k);
+  }
+  ::fsync(fd);
+  ::close(fd);
+  std::filesystem::rename(tmp, file);
+}
+
+LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(fmt::format("cannot read checkpoint '{}'", file.string()));
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t header = 8 + 4 + 4 + 8 + 8 + 8;
+  if (all.size() < header)
+    throw InputError(fmt::format("checkpoint '{}' is truncated ({} bytes)", file.string(), all.size()));
+  if (std::memcmp(all.data(), kMagic, 8) != 0)
+    throw InputError(fmt::format("'{}' is not a densa checkpoint (bad magic)", file.string()));
+  std::uint32_t version, endian;
+  std::uint64_t hash, size, sum;
+  std::memcpy(&version, all.data() + 8, 4);
+  std::memcpy(&endian, all.data() + 12, 4);
+  std::memcpy(&hash, all.data() + 16, 8);
+  std::memcpy(&size, all.data() + 24, 8);
+  std::memcpy(&sum, all.data() + 32, 8);
+  if (endian != kEndianMark)
+    throw InputError(fmt::format("checkpoint '{}' was written on a machine of other endianness",
+                                 file.string()));
+  if (version != kCheckpointVersion)
+    throw InputError(fmt::format("checkpoint '{}' has format version {}, this densa reads version {}",
+                                 file.string(), version, kCheckpointVersion));
+  if (all.size() - header != size)
+    throw InputError(fmt::format("checkpoint '{}' is truncated: {} payload bytes, header says {}",
+                                 file.string(), all.size() - header, size));
+  const std::string payload = all.substr(header);
+  if (fnv1a(payload) != sum)
+    throw InputError(fmt::format("checkpoint '{}' is corrupted: checksum mismatch", file.string()));
+
+  Reader r(payload, file.string());
+  LoadedCheckpoint out;
+  out.params = parse_config(r.get_string(), file.string() + " (embedded config)", {});
+  if (physics_hash(out.params) != hash) r.corrupt("config hash mismatch");
+  const double time = r.get<double>();
+  const auto step = r.get<std::int64_t>();
+  const double dt = r.get<double>();
+  const double build_time = r.get<double>();
+  const auto builds = r.get<std::int64_t>();
+  const double length = r.get<double>();
+  const std::uint64_t nmax = static_cast<std::uint64_t>(out.params.system.n);
+  engine::ParticleStore p;
+  p.position = r.get_vector<engine::Vec3>(nmax);
+  p.velocity = r.get_vector<engine::Vec3>(nmax);
+  p.omega = r.get_vector<engine::Vec3>(nmax);
+  p.force = r.get_vector<engine::Vec3>(nmax);
+  p.torque = r.get_vector<engine::Vec3>(nmax);
+  p.displacement = r.get_vector<engine::Vec3>(nmax);
+  p.radius = r.get_vector<double>(nmax);
+  p.mass = r.get_vector<double>(nmax);
+  p.inertia = r.get_vector<double>(nmax);
+  p.id = r.get_vector<std::int64_t>(nmax);
+  p.type = r.get_vector<std::int32_t>(nmax);
+  p.active = r.get_vector<std::uint8_t>(nmax);
+  const std::size_t n = p.position.size();
+  for (std::size_t s : {p.velocity.size(), p.omega.size(), p.force.size(), p.torque.size(),
+                        p.displacement.size(), p.radius.size(), p.mass.size(), p.inertia.size(),
+                        p.id.size(), p.type.size(), p.active.size()})
+    if (s != n || n != nmax) r.corrupt("particle arrays of different lengths");
+  const std::uint64_t pmax = 64 * nmax + 64;
+  auto pi = r.get_vector<std::uint32_t>(pmax);
+  auto pj = r.get_vector<std::uint32_t>(pmax);
+  auto xi = r.get_vector<engine::Vec3>(pmax);
+  if (pj.size() != pi.size() || xi.size() != pi.size()) r.corrupt("pair arrays of different lengths");
+  for (std::size_t k = 0; k < pi.size(); ++k)
+    if (pi[k] >= n || pj[k] >= n) r.corrupt("pair index out of range");
+  out.state.vtk_frames = r.get<std::int64_t>();
+  out.state.render_frames = r.get<std::int64_t>();
+  const double r_max = r.get<double>();
+  auto sums = r.get_vector<double>(1 << 20);
+  auto counts = r.get_vector<double>(1 << 20);
+  if (sums.size() != counts.size() || !(r_max > 0.0)) r.corrupt("correlation arrays");
+  out.state.correlation = engine::VelocityCorrelation(r_max, static_cast<int>(sums.size()));
+  out.state.correlation.sums() = std::move(sums);
+  out.state.correlation.counts() = std::move(counts);
+  out.state.correlation.sample_count() = r.get<std::int32_t>();
+  out.state.correlation.mean_square_sum() = r.get<double>();
+  if (!r.done()) r.corrupt("trailing bytes");
+  if (!(length > 0.0) || !(dt > 0.0) || step < 0) r.corrupt("clock or box out of range");
+
+  engine::Parameters prm = out.params;
+  prm.run.dt = dt;
+  prm.run.force = true;  // the time step was accepted when the run started
+  out.sim = std::make_unique<engine::Simulation>(prm, std::move(p), length);
+  out.sim->pairs().assign(std::move(pi), std::move(pj), std::move(xi), n, builds);
+  out.sim->set_clock(time, step);
+  out.sim->set_build_time(build_time);
+  return out;
+}
+
+}  // namespace densa::io

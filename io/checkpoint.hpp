@@ -1,0 +1,44 @@
+// checkpoint.bin (SPEC §3): everything needed to continue a run bitwise — every particle field
+// in its current order, the pair list with its contact history, the clock (time, step, Lees–
+// Edwards offset follows from the strain), the neighbour-build bookkeeping, the analysis
+// accumulators and the config as run. The random streams are counter-based (engine/
+// counter_rng.hpp): their whole state is the seed (in the config) and the clock.
+//
+// Layout: header {magic "DENSACKP", u32 format version, u32 endianness mark 0x01020304,
+// u64 physics hash, u64 payload bytes, u64 FNV-1a of the payload} then the payload.
+// Written to checkpoint.bin.tmp, flushed, fsync'ed and renamed: a kill at any moment leaves the
+// previous checkpoint intact.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+#include "engine/velocity_correlation.hpp"
+
+namespace densa::io {
+
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+
+// Bookkeeping of the run loop that must survive a restart.
+struct RunState {
+  std::int64_t vtk_frames = 0;
+  std::int64_t render_frames = 0;
+  engine::VelocityCorrelation correlation;
+};
+
+void write_checkpoint(const std::filesystem::path& file, const engine::Simulation& sim,
+                      const RunState& state);
+
+struct LoadedCheckpoint {
+  engine::Parameters params;
+  std::unique_ptr<engine::Simulation> sim;
+  RunState state;
+};
+
+// Throws InputError (exit 2) for a missing, truncated, corrupted or foreign checkpoint.
+LoadedCheckpoint read_checkpoint(const std::filesystem::path& file);
+
+}  // namespace densa::io

@@ -1,0 +1,330 @@
+#include "io/config.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "engine/errors.hpp"
+
+namespace densa::io {
+
+using engine::Parameters;
+
+namespace {
+
+enum class Kind { integer, real, boolean, string, pair };
+
+struct Key {
+  const char* section;
+  const char* name;
+  Kind kind;
+  std::function<void*(Parameters&)> field;  // int64_t*, double*, bool*, std::string* or double[2]
+};
+
+// `system.radii` and `system.fractions` are two-element arrays backed by two fields each.
+struct PairRef {
+  double* a;
+  double* b;
+};
+
+const std::vector<Key>& keys() {
+  static const std::vector<Key> k = {
+      {"system", "n", Kind::integer, [](Parameters& p) -> void* { return &p.system.n; }},
+      {"system", "phi", Kind::real, [](Parameters& p) -> void* { return &p.system.phi; }},
+      {"system", "radii", Kind::pair, [](Parameters& p) -> void* {
+         static thread_local PairRef r;
+         r = {&p.system.radius_small, &p.system.radius_large};
+         return &r;
+       }},
+      {"system", "fractions", Kind::pair, [](Parameters& p) -> void* {
+         static thread_local double f[2];
+         static thread_local PairRef r;
+         f[0] = p.system.fraction_small;
+         f[1] = 1.0 - p.system.fraction_small;
+         r = {&f[0], &f[1]};
+         return &r;
+       }},
+      {"system", "seed", Kind::integer, [](Parameters& p) -> void* { return &p.system.seed; }},
+      {"system", "density", Kind::real, [](Parameters& p) -> void* { return &p.system.density; }},
+      {"fluid", "viscosity", Kind::real, [](Parameters& p) -> void* { return &p.fluid.viscosity; }},
+      {"contact", "kn", Kind::real, [](Parameters& p) -> void* { return &p.contact.kn; }},
+      {"contact", "kt", Kind::real, [](Parameters& p) -> void* { return &p.contact.kt; }},
+      {"contact", "friction", Kind::real, [](Parameters& p) -> void* { return &p.contact.friction; }},
+      {"lubrication", "enabled", Kind::boolean,
+       [](Parameters& p) -> void* { return &p.lubrication.enabled; }},
+      {"lubrication", "h_cut", Kind::real, [](Parameters& p) -> void* { return &p.lubrication.h_cut; }},
+      {"lubrication", "h_min", Kind::real, [](Parameters& p) -> void* { return &p.lubrication.h_min; }},
+      {"shear", "rate", Kind::real, [](Parameters& p) -> void* { return &p.shear.rate; }},
+      {"shear", "strain", Kind::real, [](Parameters& p) -> void* { return &p.shear.strain; }},
+      {"active", "fraction", Kind::real, [](Parameters& p) -> void* { return &p.active.fraction; }},
+      {"active", "force", Kind::real, [](Parameters& p) -> void* { return &p.active.force; }},
+      {"active", "persistence", Kind::real,
+       [](Parameters& p) -> void* { return &p.active.persistence; }},
+      {"active", "start_strain", Kind::real,
+       [](Parameters& p) -> void* { return &p.active.start_strain; }},
+      {"active", "phase", Kind::string, [](Parameters& p) -> void* { return &p.active.phase; }},
+      {"run", "dt", Kind::real, [](Parameters& p) -> void* { return &p.run.dt; }},
+      {"run", "threads", Kind::integer, [](Parameters& p) -> void* { return &p.run.threads; }},
+      {"run", "skin", Kind::real, [](Parameters& p) -> void* { return &p.run.skin; }},
+      {"run", "max_overlap", Kind::real, [](Parameters& p) -> void* { return &p.run.max_overlap; }},
+      {"run", "force", Kind::boolean, [](Parameters& p) -> void* { return &p.run.force; }},
+      {"run", "sort_every", Kind::integer, [](Parameters& p) -> void* { return &p.run.sort_every; }},
+      {"output", "dir", Kind::string, [](Parameters& p) -> void* { return &p.output.dir; }},
+      {"output", "thermo_every", Kind::real,
+       [](Parameters& p) -> void* { return &p.output.thermo_every; }},
+      {"output", "vtk_every", Kind::real, [](Parameters& p) -> void* { return &p.output.vtk_every; }},
+      {"output", "render_every", Kind::real,
+       [](Parameters& p) -> void* { return &p.output.render_every; }},
+      {"output", "checkpoint_every", Kind::real,
+       [](Parameters& p) -> void* { return &p.output.checkpoint_every; }},
+      {"output", "vtk_lubrication_pairs", Kind::boolean,
+       [](Parameters& p) -> void* { return &p.output.vtk_lubrication_pairs; }},
+      {"analysis", "steady_start", Kind::real,
+       [](Parameters& p) -> void* { return &p.analysis.steady_start; }},
+      {"analysis", "blocks", Kind::integer, [](Parameters& p) -> void* { return &p.analysis.blocks; }},
+      {"analysis", "theta_blocks", Kind::integer,
+       [](Parameters& p) -> void* { return &p.analysis.theta_blocks; }},
+      {"analysis", "correlation_every", Kind::real,
+       [](Parameters& p) -> void* { return &p.analysis.correlation_every; }},
+      {"analysis", "correlation_bins", Kind::integer,
+       [](Parameters& p) -> void* { return &p.analysis.correlation_bins; }},
+  };
+  return k;
+}
+
+const Key* find_key(const std::string& section, const std::string& name) {
+  for (const auto& k : keys())
+    if (section == k.section && name == k.name) return &k;
+  return nullptr;
+}
+
+const char* kind_name(Kind k) {
+  switch (k) {
+    case Kind::integer: return "an integer";
+    case Kind::real: return "a number";
+    case Kind::boolean: return "true or false";
+    case Kind::string: return "a string";
+    case Kind::pair: return "an array of two numbers";
+  }
+  return "?";
+}
+
+const char* type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a floating-point number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date or time";
+  }
+}
+
+std::string where(const std::string& origin, const toml::source_region& src) {
+  if (src.begin.line == 0) return origin;
+  return fmt::format("{} line {}", origin, src.begin.line);
+}
+
+std::optional<double> as_number(const toml::node& n) {
+  if (auto v = n.value_exact<double>()) return *v;
+  if (auto i = n.value_exact<std::int64_t>()) return static_cast<double>(*i);
+  return std::nullopt;
+}
+
+// Store `node` into key `k` of `p`, or throw naming the key.
+void assign(Parameters& p, const Key& k, const toml::node& node, const std::string& at) {
+  const std::string full = fmt::format("{}.{}", k.section, k.name);
+  auto bad = [&]() {
+    return InputError(fmt::format("{}: key '{}' must be {} (got {})", at, full, kind_name(k.kind),
+                                  type_name(node)));
+  };
+  switch (k.kind) {
+    case Kind::integer: {
+      auto v = node.value_exact<std::int64_t>();
+      if (!v) throw bad();
+      *static_cast<std::int64_t*>(k.field(p)) = *v;
+      break;
+    }
+    case Kind::real: {
+      auto v = as_number(node);
+      if (!v) throw bad();
+      *static_cast<double*>(k.field(p)) = *v;
+      break;
+    }
+    case Kind::boolean: {
+      auto v = node.value_exact<bool>();
+      if (!v) throw bad();
+      *static_cast<bool*>(k.field(p)) = *v;
+      break;
+    }
+    case Kind::string: {
+      auto v = node.value_exact<std::string>();
+      if (!v) throw bad();
+      *static_cast<std::string*>(k.field(p)) = *v;
+      break;
+    }
+    case Kind::pair: {
+      const toml::array* arr = node.as_array();
+      if (!arr || arr->size() != 2) throw bad();
+      auto a = as_number(*arr->get(0)), b = as_number(*arr->get(1));
+      if (!a || !b) throw bad();
+      if (full == "system.fractions") {
+        if (*a < 0 || *b < 0 || *a + *b <= 0)
+          throw InputError(fmt::format("{}: key 'system.fractions' must be two non-negative "
+                                       "numbers with a positive sum",
+                                       at));
+        p.system.fraction_small = *a / (*a + *b);
+      } else {
+        auto* r = static_cast<PairRef*>(k.field(p));
+        *r->a = *a;
+        *r->b = *b;
+      }
+      break;
+    }
+  }
+}
+
+void apply_table(Parameters& p, const toml::table& root, const std::string& origin) {
+  for (const auto& [section_key, section_node] : root) {
+    const std::string section(section_key.str());
+    const toml::table* table = section_node.as_table();
+    if (!table) {
+      throw InputError(fmt::format("{}: '{}' is not a section; keys live in sections such as "
+                                   "[system] or [shear]",
+                                   where(origin, section_node.source()), section));
+    }
+    bool known_section = false;
+    for (const auto& k : keys()) known_section = known_section || section == k.section;
+    if (!known_section)
+      throw InputError(fmt::format("{}: unknown section [{}]", where(origin, section_node.source()),
+                                   section));
+    for (const auto& [key, node] : *table) {
+      const std::string name(key.str());
+      const Key* k = find_key(section, name);
+      if (!k)
+        throw InputError(fmt::format("{}: unknown key '{}.{}'", where(origin, node.source()),
+                                     section, name));
+      assign(p, *k, node, where(origin, node.source()));
+    }
+  }
+}
+
+}  // namespace
+
+void apply_override(Parameters& p, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const auto dot = assignment.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+    throw InputError(fmt::format("--set '{}': expected section.key=value", assignment));
+  const std::string section = assignment.substr(0, dot);
+  const std::string name = assignment.substr(dot + 1, eq - dot - 1);
+  const std::string value = assignment.substr(eq + 1);
+  const Key* k = find_key(section, name);
+  if (!k) throw InputError(fmt::format("--set: unknown key '{}.{}'", section, name));
+  toml::table t;
+  try {
+    t = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    // A bare word (e.g. --set active.phase=synchronous) is a string.
+    t = toml::table{{"v", value}};
+  }
+  assign(p, *k, *t.get("v"), fmt::format("--set {}.{}", section, name));
+}
+
+Parameters parse_config(const std::string& text, const std::string& origin,
+                        const std::vector<std::string>& overrides) {
+  Parameters p;
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{} line {}, column {}: {}", origin, e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+  apply_table(p, root, origin);
+  for (const auto& o : overrides) apply_override(p, o);
+  return p;
+}
+
+Parameters load_config(const std::string& path, const std::vector<std::string>& overrides) {
+  if (path.empty()) return parse_config("", "(defaults)", overrides);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("cannot read config file '{}'", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_config(ss.str(), path, overrides);
+}
+
+nlohmann::json config_to_json(const Parameters& p_in) {
+  Parameters p = p_in;
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& k : keys()) {
+    auto& slot = j[k.section][k.name];
+    switch (k.kind) {
+      case Kind::integer: slot = *static_cast<std::int64_t*>(k.field(p)); break;
+      case Kind::real: slot = *static_cast<double*>(k.field(p)); break;
+      case Kind::boolean: slot = *static_cast<bool*>(k.field(p)); break;
+      case Kind::string: slot = *static_cast<std::string*>(k.field(p)); break;
+      case Kind::pair: {
+        auto* r = static_cast<PairRef*>(k.field(p));
+        slot = nlohmann::json::array({*r->a, *r->b});
+        break;
+      }
+    }
+  }
+  return j;
+}
+
+std::string config_to_toml(const Parameters& p) {
+  const nlohmann::json j = config_to_json(p);
+  std::string out;
+  for (const char* section : {"system", "fluid", "contact", "lubrication", "shear", "active", "run",
+                              "output", "analysis"}) {
+    out += fmt::format("[{}]\n", section);
+    for (const auto& k : keys()) {
+      if (std::string(k.section) != section) continue;
+      const auto& v = j[section][k.name];
+      std::string s;
+      if (v.is_array()) {
+        s = fmt::format("[{:.17g}, {:.17g}]", v[0].get<double>(), v[1].get<double>());
+      } else if (v.is_number_float()) {
+        s = fmt::format("{:.17g}", v.get<double>());
+        if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+      } else {
+        s = v.dump();
+      }
+      out += fmt::format("{} = {}\n", k.name, s);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::uint64_t physics_hash(const Parameters& p) {
+  nlohmann::json j = config_to_json(p);
+  j.erase("output");
+  j["run"].erase("threads");
+  j["shear"].erase("strain");
+  j["analysis"].erase("steady_start");
+  const std::string s = j.dump();
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+std::vector<std::pair<std::string, std::string>> config_keys() {
+  const nlohmann::json j = config_to_json(Parameters{});
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& k : keys())
+    out.emplace_back(fmt::format("{}.{}", k.section, k.name), j[k.section][k.name].dump());
+  return out;
+}
+
+}  // namespace densa::io

@@ -1,0 +1,35 @@
+// The TOML configuration (SPEC §3): every key has a default (engine/parameters.hpp), unknown
+// or ill-typed keys are InputErrors naming the key and the line. `--set section.key=value`
+// overrides are parsed as TOML values (a bare word is taken as a string).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/parameters.hpp"
+
+namespace densa::io {
+
+// Parse a config file (path may be empty: defaults only) and apply the overrides in order.
+engine::Parameters load_config(const std::string& path, const std::vector<std::string>& overrides);
+
+// Parse config text (`origin` names it in messages).
+engine::Parameters parse_config(const std::string& text, const std::string& origin,
+                                const std::vector<std::string>& overrides);
+
+// Apply one "section.key=value" override.
+void apply_override(engine::Parameters& p, const std::string& assignment);
+
+// The config as run, as nested JSON (section -> key -> value) and as TOML text.
+nlohmann::json config_to_json(const engine::Parameters& p);
+std::string config_to_toml(const engine::Parameters& p);
+
+// Hash of the keys that define the physics (everything but output.*, run.threads and
+// shear.strain): a checkpoint is only resumed with the same physics.
+std::uint64_t physics_hash(const engine::Parameters& p);
+
+// All keys "section.key" with their default value rendered as TOML (for docs and --help).
+std::vector<std::pair<std::string, std::string>> config_keys();
+
+}  // namespace densa::io

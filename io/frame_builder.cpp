@@ -1,0 +1,81 @@
+#include "io/frame_builder.hpp"
+
+#include "engine/pair_forces.hpp"
+
+namespace densa::io {
+
+namespace {
+Vec3d arr(const engine::Vec3& v) { return {v.x, v.y, v.z}; }
+}  // namespace
+
+Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
+  Frame f;
+  f.time = sim.time();
+  f.strain = sim.strain();
+  f.box = {sim.box().length(), sim.box().offset()};
+  const auto& p = sim.particles();
+  const std::size_t n = p.size();
+  const auto& pairs = sim.pairs();
+  const auto& pf = sim.forces().pair_forces();
+
+  ParticleFrame& out = f.particles;
+  out.position.resize(n);
+  out.velocity.resize(n);
+  out.nonaffine_velocity.resize(n);
+  out.omega.resize(n);
+  out.force.resize(n);
+  out.torque.resize(n);
+  out.active_direction.resize(n);
+  out.radius.resize(n);
+  out.id.resize(n);
+  out.type.resize(n);
+  out.active.resize(n);
+  out.coordination.assign(n, 0);
+  const double rate = sim.params().shear.rate;
+  const auto& act = sim.activity();
+  const bool on = act.on_at(sim.time());
+  for (std::size_t i = 0; i < n; ++i) {
+    out.position[i] = arr(p.position[i]);
+    out.velocity[i] = arr(p.velocity[i]);
+    engine::Vec3 na = p.velocity[i];
+    na.x -= rate * p.position[i].y;
+    out.nonaffine_velocity[i] = arr(na);
+    out.omega[i] = arr(p.omega[i]);
+    out.force[i] = arr(p.force[i]);
+    out.torque[i] = arr(p.torque[i]);
+    out.active_direction[i] = (on && p.active[i]) ? arr(act.direction(p.id[i], sim.time()))
+                                                  : Vec3d{0.0, 0.0, 0.0};
+    out.radius[i] = p.radius[i];
+    out.id[i] = p.id[i];
+    out.type[i] = p.type[i];
+    out.active[i] = p.active[i];
+  }
+
+  ContactFrame& c = f.contacts;
+  const double kn = sim.params().contact.kn;
+  for (std::size_t k = 0; k < pairs.size() && k < pf.state.size(); ++k) {
+    const std::uint8_t state = pf.state[k];
+    const bool contact = state & engine::kPairContact;
+    if (!contact && !(include_lubrication && state == engine::kPairLubrication)) continue;
+    const auto i = pairs.first()[k], j = pairs.second()[k];
+    if (contact) {
+      ++out.coordination[i];
+      ++out.coordination[j];
+    }
+    const engine::Vec3 r = sim.box().minimum_image(p.position[i], p.position[j]).r;
+    c.position_i.push_back(arr(p.position[i]));
+    c.position_j.push_back(arr(p.position[j]));
+    c.separation.push_back(arr(r));
+    c.force.push_back(arr(pf.contact[k]));
+    c.fn.push_back(pf.normal[k]);
+    c.ft.push_back(pf.tangential[k]);
+    c.overlap.push_back(contact ? pf.normal[k] / kn : p.radius[i] + p.radius[j] - engine::norm(r));
+    c.sliding.push_back((state & engine::kPairSliding) ? 1 : 0);
+    c.lubrication_only.push_back(contact ? 0 : 1);
+    c.i.push_back(p.id[i]);
+    c.j.push_back(p.id[j]);
+  }
+  return f;
+}
+
+}  // namespace densa::io

@@ -1,0 +1,86 @@
+#include "io/summary.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+
+#include "engine/block_average.hpp"
+#include "engine/errors.hpp"
+#include "io/config.hpp"
+
+namespace densa::io {
+
+SteadyWindow steady_window(const engine::Parameters& p,
+                           const std::vector<engine::ThermoSample>& rows) {
+  SteadyWindow w;
+  w.end = rows.empty() ? 0.0 : rows.back().strain;
+  w.start = p.analysis.steady_start >= 0.0 ? p.analysis.steady_start : 0.5 * w.end;
+  return w;
+}
+
+nlohmann::json make_summary(const engine::Parameters& p,
+                            const std::vector<engine::ThermoSample>& rows,
+                            const engine::VelocityCorrelation& corr, const RunTimings& t,
+                            const std::string& status) {
+  nlohmann::json j;
+  j["version"] = DENSA_VERSION;
+  j["status"] = status;
+  const SteadyWindow w = steady_window(p, rows);
+  const auto& cols = engine::thermo_columns();
+  nlohmann::json steady = nlohmann::json::object();
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    if (cols[c] == "strain" || cols[c] == "time") continue;
+    std::vector<double> x;
+    for (const auto& r : rows)
+      if (r.strain >= w.start - 1e-12) x.push_back(engine::thermo_value(r, c));
+    const auto e = engine::block_average(x, static_cast<int>(p.analysis.blocks));
+    steady[cols[c]] = {{"mean", e.mean}, {"err", e.err}, {"window", {w.start, w.end}},
+                       {"samples", e.samples}, {"blocks", e.blocks}};
+  }
+  j["steady"] = steady;
+  j["config"] = config_to_json(p);
+  j["effective_temperature"] = {
+      {"Fa2_tau", p.active.force * p.active.force * p.active.persistence},
+      {"Fa4_tau", std::pow(p.active.force, 4) * p.active.persistence}};
+  const double a_s = std::min(p.system.radius_small, p.system.radius_large);
+  j["velocity_correlation"] = {{"samples", corr.samples()},
+                               {"xi", corr.fit_length(2.0 * a_s)},
+                               {"file", "velocity_correlation.csv"}};
+  const auto& k = t.kernels;
+  j["timings"] = {{"steps", t.steps},
+                  {"loop_seconds", t.loop_seconds},
+                  {"particle_steps_per_second", t.particle_steps_per_second()},
+                  {"steps_per_second", t.loop_seconds > 0 ? static_cast<double>(t.steps) / t.loop_seconds : 0.0},
+                  {"threads", t.threads},
+                  {"neighbor_builds", t.neighbor_builds},
+                  {"kernels",
+                   {{"neighbor", k.neighbor},
+                    {"pair", k.pair},
+                    {"reduce", k.reduce},
+                    {"integrate", k.integrate},
+                    {"output", k.output},
+                    {"other", std::max(0.0, t.loop_seconds - k.total())}}}};
+  return j;
+}
+
+void write_text_file(const std::filesystem::path& file, const std::string& text) {
+  const auto tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(fmt::format("cannot write '{}'", tmp));
+    out << text;
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+void write_velocity_correlation(const std::filesystem::path& file,
+                                const engine::VelocityCorrelation& corr) {
+  std::string s = "r,c,c_normalized,pairs\n";
+  const double msq = corr.mean_square();
+  for (int b = 0; b < corr.bins(); ++b)
+    s += fmt::format("{:.6g},{:.8g},{:.8g},{:.0f}\n", corr.bin_centre(b), corr.value(b),
+                     msq > 0 ? corr.value(b) / msq : 0.0, corr.pair_count(b));
+  write_text_file(file, s);
+}
+
+}  // namespace densa::io

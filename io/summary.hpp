@@ -1,0 +1,50 @@
+// summary.json (SPEC §3) and velocity_correlation.csv.
+//   steady.<quantity> = {mean, err, window: [g0, g1]} from block averages of the thermo rows in
+//   the steady window; config (as run); version; timings; effective temperatures
+//   F_a^2 tau_p and F_a^4 tau_p (the paper's collapse variables); velocity_correlation.xi.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/kernel_timers.hpp"
+#include "engine/parameters.hpp"
+#include "engine/thermo.hpp"
+#include "engine/velocity_correlation.hpp"
+
+namespace densa::io {
+
+struct RunTimings {
+  std::int64_t steps = 0;  // steps taken by this process
+  double loop_seconds = 0.0;
+  std::int64_t particles = 0;
+  int threads = 1;
+  std::int64_t neighbor_builds = 0;
+  engine::KernelTimers kernels;
+  double particle_steps_per_second() const {
+    return loop_seconds > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / loop_seconds
+                            : 0.0;
+  }
+};
+
+struct SteadyWindow {
+  double start = 0.0;
+  double end = 0.0;
+};
+
+// Window [steady_start (or half the run), last strain].
+SteadyWindow steady_window(const engine::Parameters& p, const std::vector<engine::ThermoSample>& rows);
+
+nlohmann::json make_summary(const engine::Parameters& p, const std::vector<engine::ThermoSample>& rows,
+                            const engine::VelocityCorrelation& corr, const RunTimings& timings,
+                            const std::string& status);
+
+// Atomic write (tmp + rename).
+void write_text_file(const std::filesystem::path& file, const std::string& text);
+
+void write_velocity_correlation(const std::filesystem::path& file,
+                                const engine::VelocityCorrelation& corr);
+
+}  // namespace densa::io

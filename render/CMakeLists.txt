@@ -1,0 +1,1 @@
+add_library(densa_render INTERFACE)

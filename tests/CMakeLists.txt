@@ -1,0 +1,9 @@
+# Every tests/*_test.cpp goes into one GoogleTest binary; each TEST is its own ctest entry.
+include(GoogleTest)
+file(GLOB DENSA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(densa_tests ${DENSA_TEST_SOURCES})
+target_link_libraries(densa_tests PRIVATE densa_app GTest::gtest GTest::gtest_main densa_warnings)
+target_compile_definitions(densa_tests PRIVATE DENSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DENSA_BINARY="$<TARGET_FILE:densa>")
+add_dependencies(densa_tests densa)
+gtest_discover_tests(densa_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -54,7 +54,9 @@ int run_command(const RunArgs& args, const RenderHook& render) {
   ctx.dir = p.output.dir;
   std::error_code ec;
   fs::create_directories(ctx.dir, ec);
-  if (ec) throw InputError(fmt::format("cannot create output directory '{}': {}", p.output.dir, ec.message()));
+  if (ec)
+    throw InputError(
+        fmt::format("cannot create output directory '{}': {}", p.output.dir, ec.message()));
   ctx.threads = threads;
   ctx.render = render;
   return run_loop(ctx);

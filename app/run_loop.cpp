@@ -30,15 +30,15 @@ namespace {
 
 void print_thermo_header(std::ostream& log) {
   log << fmt::format("{:>10} {:>10} {:>10} {:>10} {:>11} {:>8} {:>8} {:>10} {:>10}\n", "strain",
-                     "eta_r", "eta_r_c", "eta_r_h", "pressure", "z", "mu", "theta_s",
-                     "max_ovl");
+                     "eta_r", "eta_r_c", "eta_r_h", "pressure", "z", "mu", "theta_s", "max_ovl");
 }
 
 void print_thermo(std::ostream& log, const engine::ThermoSample& s) {
-  log << fmt::format("{:>10.4f} {:>10.4g} {:>10.4g} {:>10.4g} {:>11.4g} {:>8.3f} {:>8.4f} {:>10.4g} "
-                     "{:>10.3g}\n",
-                     s.strain, s.eta_r, s.eta_r_contact, s.eta_r_hydro, s.pressure, s.z, s.mu,
-                     s.theta_s, s.max_overlap);
+  log << fmt::format(
+      "{:>10.4f} {:>10.4g} {:>10.4g} {:>10.4g} {:>11.4g} {:>8.3f} {:>8.4f} {:>10.4g} "
+      "{:>10.3g}\n",
+      s.strain, s.eta_r, s.eta_r_contact, s.eta_r_hydro, s.pressure, s.z, s.mu, s.theta_s,
+      s.max_overlap);
   log.flush();
 }
 
@@ -48,12 +48,12 @@ void print_end_summary(std::ostream& log, const io::RunTimings& t, const nlohman
   log << fmt::format("\nLoop time {:.3f} s on {} threads for {} steps with {} particles\n",
                      t.loop_seconds, t.threads, t.steps, t.particles);
   log << fmt::format("Performance: {:.4g} steps/s, {:.4g} particle-steps/s, {} neighbour builds\n",
-                     static_cast<double>(t.steps) / total, t.particle_steps_per_second(), t.neighbor_builds);
+                     static_cast<double>(t.steps) / total, t.particle_steps_per_second(),
+                     t.neighbor_builds);
   log << "Section  |   time (s) |  %total\n";
-  const std::pair<const char*, double> rows[] = {{"Neigh", k.neighbor},   {"Pair", k.pair},
-                                                 {"Reduce", k.reduce},    {"Integ", k.integrate},
-                                                 {"Output", k.output},
-                                                 {"Other", std::max(0.0, total - k.total())}};
+  const std::pair<const char*, double> rows[] = {
+      {"Neigh", k.neighbor},  {"Pair", k.pair},     {"Reduce", k.reduce},
+      {"Integ", k.integrate}, {"Output", k.output}, {"Other", std::max(0.0, total - k.total())}};
   for (const auto& [name, s] : rows)
     log << fmt::format("{:<8} | {:>10.4f} | {:>7.2f}\n", name, s, 100.0 * s / total);
   const auto& st = summary["steady"];
@@ -62,8 +62,8 @@ void print_end_summary(std::ostream& log, const io::RunTimings& t, const nlohman
     log << fmt::format("\nSteady state over strain [{:.3g}, {:.3g}] ({} samples):\n",
                        e["window"][0].get<double>(), e["window"][1].get<double>(),
                        e["samples"].get<int>());
-    for (const char* q : {"eta_r", "eta_r_contact", "eta_r_hydro", "pressure", "mu", "J", "z",
-                          "n_fc", "theta_s"})
+    for (const char* q :
+         {"eta_r", "eta_r_contact", "eta_r_hydro", "pressure", "mu", "J", "z", "n_fc", "theta_s"})
       log << fmt::format("  {:<14} = {:.5g} +- {:.2g}\n", q, st[q]["mean"].get<double>(),
                          st[q]["err"].get<double>());
   }
@@ -136,10 +136,11 @@ int run_loop(RunContext& ctx) {
     sim.timers().output += omp_get_wtime() - t0;
   };
 
-  log << fmt::format("densa {}: N = {}, phi = {}, L = {:.6g}, dt = {:.4g}, {} steps to strain {}, "
-                     "{} threads\n",
-                     DENSA_VERSION, p.system.n, p.system.phi, sim.box().length(), dt,
-                     total_steps - sim.step_count(), p.shear.strain, ctx.threads);
+  log << fmt::format(
+      "densa {}: N = {}, phi = {}, L = {:.6g}, dt = {:.4g}, {} steps to strain {}, "
+      "{} threads\n",
+      DENSA_VERSION, p.system.n, p.system.phi, sim.box().length(), dt,
+      total_steps - sim.step_count(), p.shear.strain, ctx.threads);
   print_thermo_header(log);
 
   const engine::KernelTimers timers_before = sim.timers();

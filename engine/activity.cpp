@@ -25,17 +25,17 @@ std::vector<std::uint8_t> Activity::choose_active(std::size_t n) const {
   std::vector<std::size_t> ids(n);
   std::iota(ids.begin(), ids.end(), 0);
   for (std::size_t i = 0; i < n; ++i) key[i] = counter_hash(seed_, RngStream::active_set, i, 0);
-  std::partial_sort(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(std::min(count, n)),
-                    ids.end(), [&](std::size_t a, std::size_t b) {
-                      return key[a] != key[b] ? key[a] < key[b] : a < b;
-                    });
+  std::partial_sort(
+      ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(std::min(count, n)), ids.end(),
+      [&](std::size_t a, std::size_t b) { return key[a] != key[b] ? key[a] < key[b] : a < b; });
   for (std::size_t k = 0; k < std::min(count, n); ++k) active[ids[k]] = 1;
   return active;
 }
 
 std::int64_t Activity::tumble_index(std::int64_t id, double time) const {
   const double phase =
-      synchronous_ ? 0.0 : counter_uniform(seed_, RngStream::phase, static_cast<std::uint64_t>(id), 0);
+      synchronous_ ? 0.0
+                   : counter_uniform(seed_, RngStream::phase, static_cast<std::uint64_t>(id), 0);
   return static_cast<std::int64_t>(std::floor((time - start_time_) / persistence_ + phase));
 }
 

@@ -19,7 +19,8 @@ void CellList::build(const std::vector<Vec3>& position, const LeesEdwardsBox& bo
   for (std::size_t c = 0; c < ncells; ++c) start_[c + 1] += start_[c];
   sorted_.resize(n);
   std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_index_[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i)
+    sorted_[fill[cell_index_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 }  // namespace densa::engine

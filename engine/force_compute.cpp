@@ -1,4 +1,5 @@
 #include "engine/force_compute.hpp"
+#include "engine/parallel.hpp"
 
 #include <omp.h>
 
@@ -49,7 +50,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   const double reach_extra = lubrication_on_ ? lubrication_.h_cut : 0.0;
 
   // ---- pair pass -------------------------------------------------------------------------
-#pragma omp parallel for schedule(static) reduction(max : max_overlap) reduction(&& : finite)
+#pragma omp parallel for schedule(static) reduction(max : max_overlap) reduction(&& : finite) if (npairs >= kParallelThreshold)
   for (std::size_t k = 0; k < npairs; ++k) {
     const std::uint32_t i = first[k], j = second[k];
     const double ai = p.radius[i], aj = p.radius[j];
@@ -114,7 +115,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   const double fa = activity.force();
   const Vec3 vorticity = box.flow_vorticity();
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) reduction(&& : finite)
+#pragma omp parallel for schedule(static) reduction(&& : finite) if (n >= kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f{}, t{};
     for (std::uint32_t e = start[i]; e < start[i + 1]; ++e) {
@@ -135,6 +136,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
     t += rotational_drag_coefficient(a) * (vorticity - p.omega[i]);
     // Activity F_a e_i (SPEC §1 item 4)
     if (active_on && p.active[i]) f += fa * activity.direction(p.id[i], time);
+    f += p.external_force[i];
     p.force[i] = f;
     p.torque[i] = t;
     finite = finite && std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);

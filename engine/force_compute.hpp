@@ -35,7 +35,7 @@ class ForceCompute {
   const ContactModel& contact_model() const { return contact_; }
   const LubricationModel& lubrication_model() const { return lubrication_; }
   bool lubrication_enabled() const { return lubrication_on_; }
-  double drag_coefficient(double radius) const;          // 6 pi eta a
+  double drag_coefficient(double radius) const;             // 6 pi eta a
   double rotational_drag_coefficient(double radius) const;  // 8 pi eta a^3
 
   double pair_seconds = 0.0;

@@ -10,7 +10,7 @@
 namespace densa::engine {
 
 struct PairImage {
-  Vec3 r;          // r_i - r_j(image): minimum-image separation
+  Vec3 r;           // r_i - r_j(image): minimum-image separation
   int y_image = 0;  // j's image is shifted by y_image*L in y (and y_image*offset in x)
 };
 

@@ -10,7 +10,8 @@
 namespace densa::engine {
 
 double box_length_for(const SystemParams& s) {
-  const auto n_small = static_cast<double>(std::llround(s.fraction_small * static_cast<double>(s.n)));
+  const auto n_small =
+      static_cast<double>(std::llround(s.fraction_small * static_cast<double>(s.n)));
   const double n_large = static_cast<double>(s.n) - n_small;
   const double vs = 4.0 / 3.0 * M_PI * std::pow(s.radius_small, 3);
   const double vl = 4.0 / 3.0 * M_PI * std::pow(s.radius_large, 3);
@@ -123,7 +124,8 @@ PackingResult make_packing(const SystemParams& s, ParticleStore& store, double t
   const double L = box_length_for(s);
   const LeesEdwardsBox box(L, 0.0);
   store.resize(n);
-  const auto n_small = static_cast<std::size_t>(std::llround(s.fraction_small * static_cast<double>(n)));
+  const auto n_small =
+      static_cast<std::size_t>(std::llround(s.fraction_small * static_cast<double>(n)));
   std::mt19937_64 rng(static_cast<std::uint64_t>(s.seed) * 0x9e3779b97f4a7c15ULL + 12345);
   std::uniform_real_distribution<double> uni(0.0, L);
   std::vector<double> full_radius(n);

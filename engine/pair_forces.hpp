@@ -18,10 +18,10 @@ enum PairState : std::uint8_t {
 };
 
 struct PairForces {
-  std::vector<Vec3> contact;      // contact force on i (normal + tangential)
-  std::vector<Vec3> hydro;        // lubrication force on i (squeeze + shear)
-  std::vector<Vec3> torque_unit;  // T_i = a_i * this, T_j = a_j * this (SPEC §1 torques)
-  std::vector<double> normal;     // k_n delta, 0 without contact
+  std::vector<Vec3> contact;       // contact force on i (normal + tangential)
+  std::vector<Vec3> hydro;         // lubrication force on i (squeeze + shear)
+  std::vector<Vec3> torque_unit;   // T_i = a_i * this, T_j = a_j * this (SPEC §1 torques)
+  std::vector<double> normal;      // k_n delta, 0 without contact
   std::vector<double> tangential;  // |F_t| of the contact
   std::vector<std::uint8_t> state;
 

@@ -18,9 +18,9 @@
 namespace densa::engine {
 
 struct PairGeometry {
-  Vec3 n;            // unit normal, from j to i
-  double d = 0.0;    // centre distance
-  double h = 0.0;    // surface gap (negative: overlap)
+  Vec3 n;          // unit normal, from j to i
+  double d = 0.0;  // centre distance
+  double h = 0.0;  // surface gap (negative: overlap)
   double a_min = 0.0;
   double arm_i = 0.0, arm_j = 0.0;  // lever arms l_i, l_j
 };
@@ -38,8 +38,8 @@ inline PairGeometry pair_geometry(const Vec3& r_ij, double ai, double aj) {
 }
 
 // du = u_i - u_j - (l_i w_i + l_j w_j) x n   (du_lin = u_i - u_j, image velocity included).
-inline Vec3 surface_velocity_difference(const PairGeometry& g, const Vec3& du_lin,
-                                        const Vec3& wi, const Vec3& wj) {
+inline Vec3 surface_velocity_difference(const PairGeometry& g, const Vec3& du_lin, const Vec3& wi,
+                                        const Vec3& wj) {
   return du_lin - cross(g.arm_i * wi + g.arm_j * wj, g.n);
 }
 

@@ -1,4 +1,5 @@
 #include "engine/pair_list.hpp"
+#include "engine/parallel.hpp"
 
 #include <algorithm>
 #include <numeric>
@@ -16,12 +17,13 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
                      double max_radius) {
   // Carry the history of every pair with a nonzero spring, keyed by ids.
   std::vector<std::pair<std::uint64_t, Vec3>> carried;
-  for (std::size_t k = 0; k < i_.size(); ++k) {
+  // The ids recorded at the last build: the store may have been reordered since.
+  for (std::size_t k = 0; k < id_i_.size(); ++k) {
     const Vec3& xi = history_[k];
     if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0) {
-      // A pair key of ids; the spring belongs to (first, second) so orient it by id order.
-      const bool flipped = p.id[i_[k]] > p.id[j_[k]];
-      carried.emplace_back(pair_key(p.id[i_[k]], p.id[j_[k]]), flipped ? -xi : xi);
+      // Keyed by ids; the spring belongs to (first, second), so store it oriented by id order.
+      const bool flipped = id_i_[k] > id_j_[k];
+      carried.emplace_back(pair_key(id_i_[k], id_j_[k]), flipped ? -xi : xi);
     }
   }
   std::sort(carried.begin(), carried.end(),
@@ -43,7 +45,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     });
   };
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t c = 0;
     visit(i, [&](std::uint32_t) { ++c; });
@@ -53,7 +55,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   const std::size_t npairs = count_[n];
   i_.resize(npairs);
   j_.resize(npairs);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t at = count_[i];
     visit(i, [&](std::uint32_t j) {
@@ -65,7 +67,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
 
   history_.assign(npairs, Vec3{});
   if (!carried.empty()) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (npairs >= kParallelThreshold)
     for (std::size_t k = 0; k < npairs; ++k) {
       const std::int64_t a = p.id[i_[k]], b = p.id[j_[k]];
       const std::uint64_t key = pair_key(a, b);
@@ -75,7 +77,17 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     }
   }
   build_incidence(n);
+  record_ids(p.id);
   ++builds_;
+}
+
+void PairList::record_ids(const std::vector<std::int64_t>& ids) {
+  id_i_.resize(i_.size());
+  id_j_.resize(i_.size());
+  for (std::size_t k = 0; k < i_.size(); ++k) {
+    id_i_[k] = ids[i_[k]];
+    id_j_[k] = ids[j_[k]];
+  }
 }
 
 void PairList::build_incidence(std::size_t n) {
@@ -94,12 +106,14 @@ void PairList::build_incidence(std::size_t n) {
 }
 
 void PairList::assign(std::vector<std::uint32_t> i, std::vector<std::uint32_t> j,
-                      std::vector<Vec3> xi, std::size_t n_particles, std::int64_t builds) {
+                      std::vector<Vec3> xi, const std::vector<std::int64_t>& ids,
+                      std::int64_t builds) {
   i_ = std::move(i);
   j_ = std::move(j);
   history_ = std::move(xi);
   builds_ = builds;
-  build_incidence(n_particles);
+  build_incidence(ids.size());
+  record_ids(ids);
 }
 
 }  // namespace densa::engine

@@ -44,13 +44,15 @@ class PairList {
 
   // Replace the whole list (checkpoint restore); rebuilds the incidence lists.
   void assign(std::vector<std::uint32_t> i, std::vector<std::uint32_t> j, std::vector<Vec3> xi,
-              std::size_t n_particles, std::int64_t builds);
+              const std::vector<std::int64_t>& ids, std::int64_t builds);
 
  private:
   void build_incidence(std::size_t n_particles);
+  void record_ids(const std::vector<std::int64_t>& ids);
 
   CellList cells_;
   std::vector<std::uint32_t> i_, j_;
+  std::vector<std::int64_t> id_i_, id_j_;  // the pair's particle ids (history survives sorting)
   std::vector<Vec3> history_;
   std::vector<std::uint32_t> incident_start_, incident_;
   std::vector<std::uint32_t> count_;

@@ -47,11 +47,11 @@ struct ActiveParams {
 };
 
 struct RunParams {
-  double dt = 0.0;  // 0: derived from the parameters (engine/time_step.hpp)
-  std::int64_t threads = 0;  // 0: OpenMP default
-  double skin = 0.2;         // Verlet skin, in units of radius_small
-  double max_overlap = 0.2;  // explosion threshold, overlap / a'
-  bool force = false;        // accept a time step beyond the stability limit
+  double dt = 0.0;               // 0: derived from the parameters (engine/time_step.hpp)
+  std::int64_t threads = 0;      // 0: OpenMP default
+  double skin = 0.2;             // Verlet skin, in units of radius_small
+  double max_overlap = 0.2;      // explosion threshold, overlap / a'
+  bool force = false;            // accept a time step beyond the stability limit
   std::int64_t sort_every = 20;  // spatial sort every this many neighbour rebuilds (0: never)
 };
 
@@ -65,9 +65,9 @@ struct OutputParams {
 };
 
 struct AnalysisParams {
-  double steady_start = -1.0;  // strain where the steady window starts; < 0: half of the run
-  std::int64_t blocks = 8;     // block averages for the error bars
-  std::int64_t theta_blocks = 4;  // n_b, blocks per side for the suspension temperature
+  double steady_start = -1.0;      // strain where the steady window starts; < 0: half of the run
+  std::int64_t blocks = 8;         // block averages for the error bars
+  std::int64_t theta_blocks = 4;   // n_b, blocks per side for the suspension temperature
   double correlation_every = 0.1;  // strain between c(r) samples in the steady window (0: off)
   std::int64_t correlation_bins = 40;
 };

@@ -18,6 +18,7 @@ void ParticleStore::resize(std::size_t n) {
   force.resize(n);
   torque.resize(n);
   displacement.resize(n);
+  external_force.resize(n);
   radius.resize(n);
   mass.resize(n);
   inertia.resize(n);
@@ -33,6 +34,7 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   permute_field(force, order);
   permute_field(torque, order);
   permute_field(displacement, order);
+  permute_field(external_force, order);
   permute_field(radius, order);
   permute_field(mass, order);
   permute_field(inertia, order);

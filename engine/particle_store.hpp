@@ -10,12 +10,13 @@
 namespace densa::engine {
 
 struct ParticleStore {
-  std::vector<Vec3> position;      // in [0, L)^3
-  std::vector<Vec3> velocity;      // lab-frame velocity u_i
-  std::vector<Vec3> omega;         // angular velocity
-  std::vector<Vec3> force;         // total force of the last evaluation
-  std::vector<Vec3> torque;        // total torque of the last evaluation
-  std::vector<Vec3> displacement;  // sum of u dt since the last neighbour build
+  std::vector<Vec3> position;        // in [0, L)^3
+  std::vector<Vec3> velocity;        // lab-frame velocity u_i
+  std::vector<Vec3> omega;           // angular velocity
+  std::vector<Vec3> force;           // total force of the last evaluation
+  std::vector<Vec3> torque;          // total torque of the last evaluation
+  std::vector<Vec3> displacement;    // sum of u dt since the last neighbour build
+  std::vector<Vec3> external_force;  // constant body force (0 by default; tests, probes)
   std::vector<double> radius;
   std::vector<double> mass;
   std::vector<double> inertia;

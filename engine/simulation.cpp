@@ -1,4 +1,5 @@
 #include "engine/simulation.hpp"
+#include "engine/parallel.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -22,7 +23,8 @@ void Simulation::validate(const Parameters& p) {
     if (!(v >= 0.0) || !std::isfinite(v))
       throw InputError(fmt::format("{} must be >= 0 (got {})", key, v));
   };
-  if (p.system.n <= 0) throw InputError(fmt::format("system.n must be positive (got {})", p.system.n));
+  if (p.system.n <= 0)
+    throw InputError(fmt::format("system.n must be positive (got {})", p.system.n));
   if (p.system.n > 100'000'000) throw InputError("system.n is larger than 1e8");
   if (!(p.system.phi > 0.0) || p.system.phi >= 0.74)
     throw InputError(fmt::format("system.phi must be in (0, 0.74) (got {})", p.system.phi));
@@ -47,8 +49,8 @@ void Simulation::validate(const Parameters& p) {
   positive(p.active.persistence, "active.persistence");
   non_negative(p.active.start_strain, "active.start_strain");
   if (p.active.phase != "random" && p.active.phase != "synchronous")
-    throw InputError("active.phase must be \"random\" or \"synchronous\" (got \"" +
-                     p.active.phase + "\")");
+    throw InputError("active.phase must be \"random\" or \"synchronous\" (got \"" + p.active.phase +
+                     "\")");
   non_negative(p.run.dt, "run.dt");
   positive(p.run.skin, "run.skin");
   positive(p.run.max_overlap, "run.max_overlap");
@@ -127,10 +129,10 @@ bool Simulation::needs_rebuild() const {
   double m2 = 0.0;
   const auto& disp = particles_.displacement;
   const std::size_t n = disp.size();
-#pragma omp parallel for schedule(static) reduction(max : m2)
+#pragma omp parallel for schedule(static) reduction(max : m2) if (n >= kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) m2 = std::max(m2, norm2(disp[i]));
-  const double affine = params_.shear.rate * cutoff_.list_distance(max_radius_, max_radius_) *
-                        (time_ - build_time_);
+  const double affine =
+      params_.shear.rate * cutoff_.list_distance(max_radius_, max_radius_) * (time_ - build_time_);
   return 2.0 * std::sqrt(m2) + affine > cutoff_.skin;
 }
 
@@ -161,8 +163,8 @@ void Simulation::check_health(const ForceStats& s) {
   double worst_overlap = -1.0;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const auto i = pairs_.first()[k], j = pairs_.second()[k];
-    const double ov = pf.normal[k] / params_.contact.kn /
-                      std::min(particles_.radius[i], particles_.radius[j]);
+    const double ov =
+        pf.normal[k] / params_.contact.kn / std::min(particles_.radius[i], particles_.radius[j]);
     const bool bad = !std::isfinite(pf.hydro[k].x + pf.contact[k].x);
     if (bad || ov > worst_overlap) {
       worst_overlap = bad ? 1e300 : ov;
@@ -175,8 +177,9 @@ void Simulation::check_health(const ForceStats& s) {
     const auto k = static_cast<std::size_t>(worst);
     const auto i = pairs_.first()[k], j = pairs_.second()[k];
     const Vec3 ri = particles_.position[i], rj = particles_.position[j];
-    pair = fmt::format("particles {} and {} at ({:.6g}, {:.6g}, {:.6g}) and ({:.6g}, {:.6g}, {:.6g})",
-                       particles_.id[i], particles_.id[j], ri.x, ri.y, ri.z, rj.x, rj.y, rj.z);
+    pair =
+        fmt::format("particles {} and {} at ({:.6g}, {:.6g}, {:.6g}) and ({:.6g}, {:.6g}, {:.6g})",
+                    particles_.id[i], particles_.id[j], ri.x, ri.y, ri.z, rj.x, rj.y, rj.z);
   }
   if (!s.finite)
     throw PhysicsError(fmt::format("non-finite force at step {} (strain {:.6g}); worst pair: {}",
@@ -197,7 +200,7 @@ void Simulation::step() {
   ++step_;
   time_ = static_cast<double>(step_) * dt_;
   box_.set_strain(strain());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] += (half / p.mass[i]) * p.force[i];
     p.omega[i] += (half / p.inertia[i]) * p.torque[i];
@@ -217,7 +220,7 @@ void Simulation::step() {
   forces_.pair_seconds = forces_.reduce_seconds = 0.0;
   check_health(last_stats_);
   const double t2 = omp_get_wtime();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] += (half / p.mass[i]) * p.force[i];
     p.omega[i] += (half / p.inertia[i]) * p.torque[i];

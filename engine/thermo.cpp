@@ -95,15 +95,16 @@ ThermoSample compute_thermo(const Simulation& sim) {
   const double n = static_cast<double>(sim.particles().size());
   s.z = 2.0 * static_cast<double>(contacts) / n;
   s.n_fc = prm.contact.friction > 0.0 ? s.z : 0.0;
-  s.sliding_fraction = contacts > 0 ? static_cast<double>(sliding) / static_cast<double>(contacts) : 0.0;
+  s.sliding_fraction =
+      contacts > 0 ? static_cast<double>(sliding) / static_cast<double>(contacts) : 0.0;
   s.max_overlap = sim.last_force_stats().max_overlap;
 
   const auto v = nonaffine_velocities(sim);
   const auto& p = sim.particles();
   const double du = block_velocity_fluctuation(p.position, v, sim.box().length(),
                                                static_cast<int>(prm.analysis.theta_blocks));
-  s.theta_s = suspension_temperature(eta, du, std::min(prm.system.radius_small, prm.system.radius_large),
-                                     s.pressure);
+  s.theta_s = suspension_temperature(
+      eta, du, std::min(prm.system.radius_small, prm.system.radius_large), s.pressure);
   Vec3 mom{};
   double mass = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -109,6 +109,7 @@ void write_checkpoint(const std::filesystem::path& file, const engine::Simulatio
   w.put_vector(p.force);
   w.put_vector(p.torque);
   w.put_vector(p.displacement);
+  w.put_vector(p.external_force);
   w.put_vector(p.radius);
   w.put_vector(p.mass);
   w.put_vector(p.inertia);
@@ -160,7 +161,8 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::size_t header = 8 + 4 + 4 + 8 + 8 + 8;
   if (all.size() < header)
-    throw InputError(fmt::format("checkpoint '{}' is truncated ({} bytes)", file.string(), all.size()));
+    throw InputError(
+        fmt::format("checkpoint '{}' is truncated ({} bytes)", file.string(), all.size()));
   if (std::memcmp(all.data(), kMagic, 8) != 0)
     throw InputError(fmt::format("'{}' is not a densa checkpoint (bad magic)", file.string()));
   std::uint32_t version, endian;
@@ -171,11 +173,12 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   std::memcpy(&size, all.data() + 24, 8);
   std::memcpy(&sum, all.data() + 32, 8);
   if (endian != kEndianMark)
-    throw InputError(fmt::format("checkpoint '{}' was written on a machine of other endianness",
-                                 file.string()));
+    throw InputError(
+        fmt::format("checkpoint '{}' was written on a machine of other endianness", file.string()));
   if (version != kCheckpointVersion)
-    throw InputError(fmt::format("checkpoint '{}' has format version {}, this densa reads version {}",
-                                 file.string(), version, kCheckpointVersion));
+    throw InputError(
+        fmt::format("checkpoint '{}' has format version {}, this densa reads version {}",
+                    file.string(), version, kCheckpointVersion));
   if (all.size() - header != size)
     throw InputError(fmt::format("checkpoint '{}' is truncated: {} payload bytes, header says {}",
                                  file.string(), all.size() - header, size));
@@ -201,6 +204,7 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   p.force = r.get_vector<engine::Vec3>(nmax);
   p.torque = r.get_vector<engine::Vec3>(nmax);
   p.displacement = r.get_vector<engine::Vec3>(nmax);
+  p.external_force = r.get_vector<engine::Vec3>(nmax);
   p.radius = r.get_vector<double>(nmax);
   p.mass = r.get_vector<double>(nmax);
   p.inertia = r.get_vector<double>(nmax);
@@ -208,15 +212,17 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   p.type = r.get_vector<std::int32_t>(nmax);
   p.active = r.get_vector<std::uint8_t>(nmax);
   const std::size_t n = p.position.size();
-  for (std::size_t s : {p.velocity.size(), p.omega.size(), p.force.size(), p.torque.size(),
-                        p.displacement.size(), p.radius.size(), p.mass.size(), p.inertia.size(),
-                        p.id.size(), p.type.size(), p.active.size()})
+  for (std::size_t s :
+       {p.velocity.size(), p.omega.size(), p.force.size(), p.torque.size(), p.displacement.size(),
+        p.external_force.size(), p.radius.size(), p.mass.size(), p.inertia.size(), p.id.size(),
+        p.type.size(), p.active.size()})
     if (s != n || n != nmax) r.corrupt("particle arrays of different lengths");
   const std::uint64_t pmax = 64 * nmax + 64;
   auto pi = r.get_vector<std::uint32_t>(pmax);
   auto pj = r.get_vector<std::uint32_t>(pmax);
   auto xi = r.get_vector<engine::Vec3>(pmax);
-  if (pj.size() != pi.size() || xi.size() != pi.size()) r.corrupt("pair arrays of different lengths");
+  if (pj.size() != pi.size() || xi.size() != pi.size())
+    r.corrupt("pair arrays of different lengths");
   for (std::size_t k = 0; k < pi.size(); ++k)
     if (pi[k] >= n || pj[k] >= n) r.corrupt("pair index out of range");
   out.state.vtk_frames = r.get<std::int64_t>();
@@ -237,7 +243,8 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   prm.run.dt = dt;
   prm.run.force = true;  // the time step was accepted when the run started
   out.sim = std::make_unique<engine::Simulation>(prm, std::move(p), length);
-  out.sim->pairs().assign(std::move(pi), std::move(pj), std::move(xi), n, builds);
+  out.sim->pairs().assign(std::move(pi), std::move(pj), std::move(xi), out.sim->particles().id,
+                          builds);
   out.sim->set_clock(time, step);
   out.sim->set_build_time(build_time);
   return out;

@@ -2,10 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <toml++/toml.h>
 #include <fstream>
 #include <functional>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "engine/errors.hpp"
 
@@ -34,12 +34,14 @@ const std::vector<Key>& keys() {
   static const std::vector<Key> k = {
       {"system", "n", Kind::integer, [](Parameters& p) -> void* { return &p.system.n; }},
       {"system", "phi", Kind::real, [](Parameters& p) -> void* { return &p.system.phi; }},
-      {"system", "radii", Kind::pair, [](Parameters& p) -> void* {
+      {"system", "radii", Kind::pair,
+       [](Parameters& p) -> void* {
          static thread_local PairRef r;
          r = {&p.system.radius_small, &p.system.radius_large};
          return &r;
        }},
-      {"system", "fractions", Kind::pair, [](Parameters& p) -> void* {
+      {"system", "fractions", Kind::pair,
+       [](Parameters& p) -> void* {
          static thread_local double f[2];
          static thread_local PairRef r;
          f[0] = p.system.fraction_small;
@@ -52,11 +54,14 @@ const std::vector<Key>& keys() {
       {"fluid", "viscosity", Kind::real, [](Parameters& p) -> void* { return &p.fluid.viscosity; }},
       {"contact", "kn", Kind::real, [](Parameters& p) -> void* { return &p.contact.kn; }},
       {"contact", "kt", Kind::real, [](Parameters& p) -> void* { return &p.contact.kt; }},
-      {"contact", "friction", Kind::real, [](Parameters& p) -> void* { return &p.contact.friction; }},
+      {"contact", "friction", Kind::real,
+       [](Parameters& p) -> void* { return &p.contact.friction; }},
       {"lubrication", "enabled", Kind::boolean,
        [](Parameters& p) -> void* { return &p.lubrication.enabled; }},
-      {"lubrication", "h_cut", Kind::real, [](Parameters& p) -> void* { return &p.lubrication.h_cut; }},
-      {"lubrication", "h_min", Kind::real, [](Parameters& p) -> void* { return &p.lubrication.h_min; }},
+      {"lubrication", "h_cut", Kind::real,
+       [](Parameters& p) -> void* { return &p.lubrication.h_cut; }},
+      {"lubrication", "h_min", Kind::real,
+       [](Parameters& p) -> void* { return &p.lubrication.h_min; }},
       {"shear", "rate", Kind::real, [](Parameters& p) -> void* { return &p.shear.rate; }},
       {"shear", "strain", Kind::real, [](Parameters& p) -> void* { return &p.shear.strain; }},
       {"active", "fraction", Kind::real, [](Parameters& p) -> void* { return &p.active.fraction; }},
@@ -71,11 +76,13 @@ const std::vector<Key>& keys() {
       {"run", "skin", Kind::real, [](Parameters& p) -> void* { return &p.run.skin; }},
       {"run", "max_overlap", Kind::real, [](Parameters& p) -> void* { return &p.run.max_overlap; }},
       {"run", "force", Kind::boolean, [](Parameters& p) -> void* { return &p.run.force; }},
-      {"run", "sort_every", Kind::integer, [](Parameters& p) -> void* { return &p.run.sort_every; }},
+      {"run", "sort_every", Kind::integer,
+       [](Parameters& p) -> void* { return &p.run.sort_every; }},
       {"output", "dir", Kind::string, [](Parameters& p) -> void* { return &p.output.dir; }},
       {"output", "thermo_every", Kind::real,
        [](Parameters& p) -> void* { return &p.output.thermo_every; }},
-      {"output", "vtk_every", Kind::real, [](Parameters& p) -> void* { return &p.output.vtk_every; }},
+      {"output", "vtk_every", Kind::real,
+       [](Parameters& p) -> void* { return &p.output.vtk_every; }},
       {"output", "render_every", Kind::real,
        [](Parameters& p) -> void* { return &p.output.render_every; }},
       {"output", "checkpoint_every", Kind::real,
@@ -84,7 +91,8 @@ const std::vector<Key>& keys() {
        [](Parameters& p) -> void* { return &p.output.vtk_lubrication_pairs; }},
       {"analysis", "steady_start", Kind::real,
        [](Parameters& p) -> void* { return &p.analysis.steady_start; }},
-      {"analysis", "blocks", Kind::integer, [](Parameters& p) -> void* { return &p.analysis.blocks; }},
+      {"analysis", "blocks", Kind::integer,
+       [](Parameters& p) -> void* { return &p.analysis.blocks; }},
       {"analysis", "theta_blocks", Kind::integer,
        [](Parameters& p) -> void* { return &p.analysis.theta_blocks; }},
       {"analysis", "correlation_every", Kind::real,
@@ -103,24 +111,36 @@ const Key* find_key(const std::string& section, const std::string& name) {
 
 const char* kind_name(Kind k) {
   switch (k) {
-    case Kind::integer: return "an integer";
-    case Kind::real: return "a number";
-    case Kind::boolean: return "true or false";
-    case Kind::string: return "a string";
-    case Kind::pair: return "an array of two numbers";
+    case Kind::integer:
+      return "an integer";
+    case Kind::real:
+      return "a number";
+    case Kind::boolean:
+      return "true or false";
+    case Kind::string:
+      return "a string";
+    case Kind::pair:
+      return "an array of two numbers";
   }
   return "?";
 }
 
 const char* type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a floating-point number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date or time";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a floating-point number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date or time";
   }
 }
 
@@ -174,9 +194,10 @@ void assign(Parameters& p, const Key& k, const toml::node& node, const std::stri
       if (!a || !b) throw bad();
       if (full == "system.fractions") {
         if (*a < 0 || *b < 0 || *a + *b <= 0)
-          throw InputError(fmt::format("{}: key 'system.fractions' must be two non-negative "
-                                       "numbers with a positive sum",
-                                       at));
+          throw InputError(
+              fmt::format("{}: key 'system.fractions' must be two non-negative "
+                          "numbers with a positive sum",
+                          at));
         p.system.fraction_small = *a / (*a + *b);
       } else {
         auto* r = static_cast<PairRef*>(k.field(p));
@@ -193,21 +214,22 @@ void apply_table(Parameters& p, const toml::table& root, const std::string& orig
     const std::string section(section_key.str());
     const toml::table* table = section_node.as_table();
     if (!table) {
-      throw InputError(fmt::format("{}: '{}' is not a section; keys live in sections such as "
-                                   "[system] or [shear]",
-                                   where(origin, section_node.source()), section));
+      throw InputError(
+          fmt::format("{}: '{}' is not a section; keys live in sections such as "
+                      "[system] or [shear]",
+                      where(origin, section_node.source()), section));
     }
     bool known_section = false;
     for (const auto& k : keys()) known_section = known_section || section == k.section;
     if (!known_section)
-      throw InputError(fmt::format("{}: unknown section [{}]", where(origin, section_node.source()),
-                                   section));
+      throw InputError(
+          fmt::format("{}: unknown section [{}]", where(origin, section_node.source()), section));
     for (const auto& [key, node] : *table) {
       const std::string name(key.str());
       const Key* k = find_key(section, name);
       if (!k)
-        throw InputError(fmt::format("{}: unknown key '{}.{}'", where(origin, node.source()),
-                                     section, name));
+        throw InputError(
+            fmt::format("{}: unknown key '{}.{}'", where(origin, node.source()), section, name));
       assign(p, *k, node, where(origin, node.source()));
     }
   }
@@ -265,10 +287,18 @@ nlohmann::json config_to_json(const Parameters& p_in) {
   for (const auto& k : keys()) {
     auto& slot = j[k.section][k.name];
     switch (k.kind) {
-      case Kind::integer: slot = *static_cast<std::int64_t*>(k.field(p)); break;
-      case Kind::real: slot = *static_cast<double*>(k.field(p)); break;
-      case Kind::boolean: slot = *static_cast<bool*>(k.field(p)); break;
-      case Kind::string: slot = *static_cast<std::string*>(k.field(p)); break;
+      case Kind::integer:
+        slot = *static_cast<std::int64_t*>(k.field(p));
+        break;
+      case Kind::real:
+        slot = *static_cast<double*>(k.field(p));
+        break;
+      case Kind::boolean:
+        slot = *static_cast<bool*>(k.field(p));
+        break;
+      case Kind::string:
+        slot = *static_cast<std::string*>(k.field(p));
+        break;
       case Kind::pair: {
         auto* r = static_cast<PairRef*>(k.field(p));
         slot = nlohmann::json::array({*r->a, *r->b});

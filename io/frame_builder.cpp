@@ -43,8 +43,8 @@ Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
     out.omega[i] = arr(p.omega[i]);
     out.force[i] = arr(p.force[i]);
     out.torque[i] = arr(p.torque[i]);
-    out.active_direction[i] = (on && p.active[i]) ? arr(act.direction(p.id[i], sim.time()))
-                                                  : Vec3d{0.0, 0.0, 0.0};
+    out.active_direction[i] =
+        (on && p.active[i]) ? arr(act.direction(p.id[i], sim.time())) : Vec3d{0.0, 0.0, 0.0};
     out.radius[i] = p.radius[i];
     out.id[i] = p.id[i];
     out.type[i] = p.type[i];

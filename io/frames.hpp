@@ -22,13 +22,13 @@ struct ParticleFrame {
   std::vector<Vec3d> velocity;
   std::vector<Vec3d> nonaffine_velocity;  // u_i - gamma_dot y_i x
   std::vector<Vec3d> omega;
-  std::vector<Vec3d> force;   // total force at the last step
-  std::vector<Vec3d> torque;  // total torque at the last step
+  std::vector<Vec3d> force;             // total force at the last step
+  std::vector<Vec3d> torque;            // total torque at the last step
   std::vector<Vec3d> active_direction;  // unit vector, zero for passive particles
   std::vector<double> radius;
   std::vector<std::int64_t> id;
-  std::vector<std::int32_t> type;  // size class: 0 small, 1 large
-  std::vector<std::int32_t> active;  // 1 if active
+  std::vector<std::int32_t> type;          // size class: 0 small, 1 large
+  std::vector<std::int32_t> active;        // 1 if active
   std::vector<std::int32_t> coordination;  // number of contacts
   std::size_t size() const { return position.size(); }
 };
@@ -41,13 +41,13 @@ struct ContactFrame {
   std::vector<Vec3d> position_i;
   std::vector<Vec3d> position_j;
   std::vector<Vec3d> separation;
-  std::vector<Vec3d> force;  // contact force on i (normal + tangential)
-  std::vector<double> fn;       // |normal contact force|
-  std::vector<double> ft;       // |tangential contact force|
-  std::vector<double> overlap;  // delta = a_i + a_j - |r_ij| (negative for lubrication-only)
+  std::vector<Vec3d> force;           // contact force on i (normal + tangential)
+  std::vector<double> fn;             // |normal contact force|
+  std::vector<double> ft;             // |tangential contact force|
+  std::vector<double> overlap;        // delta = a_i + a_j - |r_ij| (negative for lubrication-only)
   std::vector<std::int32_t> sliding;  // 1 if at the Coulomb limit
   std::vector<std::int32_t> lubrication_only;  // 1 for a pair in lubrication range, not touching
-  std::vector<std::int64_t> i;  // particle ids
+  std::vector<std::int64_t> i;                 // particle ids
   std::vector<std::int64_t> j;
   std::size_t size() const { return position_i.size(); }
 };

@@ -52,11 +52,20 @@ std::string encode_entities(std::string_view s) {
   out.reserve(s.size());
   for (char ch : s) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;
@@ -141,8 +150,7 @@ std::vector<PvdEntry> parse_pvd(std::string_view raw, const std::string& source)
   std::size_t pos = 0;
   while ((pos = text.find("<DataSet", pos)) != std::string::npos) {
     const std::size_t begin = pos + 8;
-    if (begin < text.size() && !is_space(text[begin]) && text[begin] != '/' &&
-        text[begin] != '>') {
+    if (begin < text.size() && !is_space(text[begin]) && text[begin] != '/' && text[begin] != '>') {
       pos = begin;  // some other element whose name starts with DataSet
       continue;
     }

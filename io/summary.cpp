@@ -34,14 +34,16 @@ nlohmann::json make_summary(const engine::Parameters& p,
     for (const auto& r : rows)
       if (r.strain >= w.start - 1e-12) x.push_back(engine::thermo_value(r, c));
     const auto e = engine::block_average(x, static_cast<int>(p.analysis.blocks));
-    steady[cols[c]] = {{"mean", e.mean}, {"err", e.err}, {"window", {w.start, w.end}},
-                       {"samples", e.samples}, {"blocks", e.blocks}};
+    steady[cols[c]] = {{"mean", e.mean},
+                       {"err", e.err},
+                       {"window", {w.start, w.end}},
+                       {"samples", e.samples},
+                       {"blocks", e.blocks}};
   }
   j["steady"] = steady;
   j["config"] = config_to_json(p);
-  j["effective_temperature"] = {
-      {"Fa2_tau", p.active.force * p.active.force * p.active.persistence},
-      {"Fa4_tau", std::pow(p.active.force, 4) * p.active.persistence}};
+  j["effective_temperature"] = {{"Fa2_tau", p.active.force * p.active.force * p.active.persistence},
+                                {"Fa4_tau", std::pow(p.active.force, 4) * p.active.persistence}};
   const double a_s = std::min(p.system.radius_small, p.system.radius_large);
   j["velocity_correlation"] = {{"samples", corr.samples()},
                                {"xi", corr.fit_length(2.0 * a_s)},
@@ -50,7 +52,8 @@ nlohmann::json make_summary(const engine::Parameters& p,
   j["timings"] = {{"steps", t.steps},
                   {"loop_seconds", t.loop_seconds},
                   {"particle_steps_per_second", t.particle_steps_per_second()},
-                  {"steps_per_second", t.loop_seconds > 0 ? static_cast<double>(t.steps) / t.loop_seconds : 0.0},
+                  {"steps_per_second",
+                   t.loop_seconds > 0 ? static_cast<double>(t.steps) / t.loop_seconds : 0.0},
                   {"threads", t.threads},
                   {"neighbor_builds", t.neighbor_builds},
                   {"kernels",

@@ -24,8 +24,9 @@ struct RunTimings {
   std::int64_t neighbor_builds = 0;
   engine::KernelTimers kernels;
   double particle_steps_per_second() const {
-    return loop_seconds > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / loop_seconds
-                            : 0.0;
+    return loop_seconds > 0
+               ? static_cast<double>(steps) * static_cast<double>(particles) / loop_seconds
+               : 0.0;
   }
 };
 
@@ -35,9 +36,11 @@ struct SteadyWindow {
 };
 
 // Window [steady_start (or half the run), last strain].
-SteadyWindow steady_window(const engine::Parameters& p, const std::vector<engine::ThermoSample>& rows);
+SteadyWindow steady_window(const engine::Parameters& p,
+                           const std::vector<engine::ThermoSample>& rows);
 
-nlohmann::json make_summary(const engine::Parameters& p, const std::vector<engine::ThermoSample>& rows,
+nlohmann::json make_summary(const engine::Parameters& p,
+                            const std::vector<engine::ThermoSample>& rows,
                             const engine::VelocityCorrelation& corr, const RunTimings& timings,
                             const std::string& status);
 

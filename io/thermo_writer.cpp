@@ -48,8 +48,8 @@ std::vector<engine::ThermoSample> read_thermo(const std::filesystem::path& file)
   std::string line;
   std::getline(in, line);
   if (line + "\n" != header())
-    throw InputError(fmt::format("'{}' does not have the thermo.csv header of this version",
-                                 file.string()));
+    throw InputError(
+        fmt::format("'{}' does not have the thermo.csv header of this version", file.string()));
   std::vector<engine::ThermoSample> rows;
   while (std::getline(in, line)) {
     if (line.empty()) continue;

@@ -41,7 +41,8 @@ int resume_collection(PvdCollection& collection, const std::filesystem::path& di
   }
   collection.save();
   int next = static_cast<int>(collection.entries().size());
-  for (const PvdEntry& e : collection.entries()) next = std::max(next, file_index(e.file, kind) + 1);
+  for (const PvdEntry& e : collection.entries())
+    next = std::max(next, file_index(e.file, kind) + 1);
   return next;
 }
 

@@ -1,6 +1,5 @@
 #include "io/vtu_common.hpp"
 
-#include <climits>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -16,8 +15,6 @@
 #include <vtkPoints.h>
 #include <vtkTypeInt64Array.h>
 #include <vtkXMLUnstructuredGridWriter.h>
-#include <vtkZLibDataCompressor.h>
-#include <zlib.h>
 
 namespace densa::io::vtu {
 
@@ -27,60 +24,9 @@ static_assert(sizeof(Vec3d) == 3 * sizeof(double), "Vec3d must be three packed d
 static_assert(sizeof(vtkTypeInt64) == sizeof(std::int64_t));
 static_assert(sizeof(int) == sizeof(std::int32_t));
 
-// zlib level 1..9. Level 1 is several times faster than VTK's default and costs only a few
-// percent in size on float data (bench/vtk_write_bench.cpp).
+// zlib level 1..9. Level 1 writes ~25% faster than VTK's default 5 for files under 1% larger
+// (float data barely compresses; bench/vtk_write_bench.cpp).
 constexpr int compression_level = 1;
-
-
-// vtkZLibDataCompressor with one deflate state kept across blocks. VTK's own calls compress2()
-// per 32 KiB block, which allocates, clears and frees ~300 KiB of zlib state each time; the
-// malloc trims and TLB shootdowns made that most of the write time (bench/vtk_write_bench.cpp).
-// The bytes written are identical. No vtkTypeMacro on purpose: GetClassName() stays
-// "vtkZLibDataCompressor", which is what the file's compressor attribute must name.
-class ReusedStreamZLibCompressor : public vtkZLibDataCompressor {
- public:
-  static ReusedStreamZLibCompressor* New() {
-    auto* compressor = new ReusedStreamZLibCompressor;
-    compressor->InitializeObjectBase();
-    return compressor;
-  }
-  ReusedStreamZLibCompressor(const ReusedStreamZLibCompressor&) = delete;
-  ReusedStreamZLibCompressor& operator=(const ReusedStreamZLibCompressor&) = delete;
-
- protected:
-  ReusedStreamZLibCompressor() = default;
-  ~ReusedStreamZLibCompressor() override {
-    if (initialized_level_ >= 0) deflateEnd(&stream_);
-  }
-
-  size_t CompressBuffer(unsigned char const* data, size_t size, unsigned char* out,
-                        size_t space) override {
-    if (size > UINT_MAX || space > UINT_MAX) {
-      return vtkZLibDataCompressor::CompressBuffer(data, size, out, space);
-    }
-    if (initialized_level_ != CompressionLevel) {
-      if (initialized_level_ >= 0) deflateEnd(&stream_);
-      stream_ = z_stream{};
-      if (deflateInit(&stream_, CompressionLevel) != Z_OK) {
-        initialized_level_ = -1;
-        return 0;  // vtkXMLWriter reports a failed block
-      }
-      initialized_level_ = CompressionLevel;
-    } else if (deflateReset(&stream_) != Z_OK) {
-      return 0;
-    }
-    stream_.next_in = const_cast<Bytef*>(data);
-    stream_.avail_in = static_cast<uInt>(size);
-    stream_.next_out = out;
-    stream_.avail_out = static_cast<uInt>(space);
-    if (deflate(&stream_, Z_FINISH) != Z_STREAM_END) return 0;
-    return static_cast<size_t>(stream_.total_out);
-  }
-
- private:
-  z_stream stream_{};
-  int initialized_level_ = -1;  // level the stream was set up with, -1 before deflateInit
-};
 
 void add_scalar_field(vtkFieldData& fields, const char* name, double value) {
   auto array = vtkSmartPointer<vtkDoubleArray>::New();
@@ -90,7 +36,7 @@ void add_scalar_field(vtkFieldData& fields, const char* name, double value) {
   fields.AddArray(array);
 }
 
-// A new array of `components` x `tuples` elements filled by copying `bytes` from `source`.
+// A new array of `components` x `tuples` elements copied from `source`.
 template <class ArrayType>
 void add_copied(vtkDataSetAttributes& data, const char* name, int components, std::size_t tuples,
                 const void* source) {
@@ -107,9 +53,12 @@ void add_copied(vtkDataSetAttributes& data, const char* name, int components, st
 
 std::string describe_error(unsigned long code) {
   switch (code) {
-    case vtkErrorCode::CannotOpenFileError: return "cannot open the file";
-    case vtkErrorCode::OutOfDiskSpaceError: return "out of disk space";
-    default: return "VTK error code " + std::to_string(code);
+    case vtkErrorCode::CannotOpenFileError:
+      return "cannot open the file";
+    case vtkErrorCode::OutOfDiskSpaceError:
+      return "out of disk space";
+    default:
+      return "VTK error code " + std::to_string(code);
   }
 }
 
@@ -185,7 +134,7 @@ void write_atomically(vtkUnstructuredGrid& grid, const std::filesystem::path& fi
   writer->SetInputData(&grid);
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();  // raw binary after the XML header: smaller and faster
-  writer->SetCompressor(vtkSmartPointer<ReusedStreamZLibCompressor>::New());
+  writer->SetCompressorTypeToZLib();
   writer->SetCompressionLevel(compression_level);
   writer->SetHeaderTypeToUInt64();
   const int ok = writer->Write();

@@ -1,0 +1,162 @@
+"""Open a densa run directory in ParaView: particles as spheres of their true size, the
+contact network as tubes coloured by |force|, and the sheared periodic box.
+
+    pvpython examples/paraview_state.py RUN_DIR                  # writes RUN_DIR/densa.pvsm
+    pvpython examples/paraview_state.py RUN_DIR --screenshot a.png
+    pvpython examples/paraview_state.py RUN_DIR --interact       # keep a window open
+
+then File > Load State... > RUN_DIR/densa.pvsm in the ParaView GUI (choose "Search files
+under specified directory" if the run directory has moved). The script can also be run from
+the GUI (View > Python Shell > Run Script); it then uses the current directory, or the
+directory in the DENSA_RUN_DIR environment variable.
+
+Written against the paraview.simple API of ParaView 5.10 / 5.11. See docs/paraview.md.
+"""
+
+import argparse
+import os
+import sys
+
+from paraview.simple import (ColorBy, ExtractSurface, GetActiveViewOrCreate,
+                             GetAnimationScene, GetColorTransferFunction,
+                             GetOpacityTransferFunction, Glyph, Interact, PVDReader, Render,
+                             SaveScreenshot, SaveState, Show, Tube)
+
+# Colour range of the contact force magnitude, in simulation force units.
+FORCE_RANGE = (0.0, 0.5)
+
+
+def parse_arguments():
+    argv = [a for a in getattr(sys, "argv", [])[1:] if a]
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("run_dir", nargs="?",
+                        default=os.environ.get("DENSA_RUN_DIR", os.getcwd()),
+                        help="directory holding particles.pvd, contacts.pvd, box.pvd")
+    parser.add_argument("--state", default=None,
+                        help="state file to write (default RUN_DIR/densa.pvsm; '' for none)")
+    parser.add_argument("--screenshot", default=None, help="PNG of the last time step")
+    parser.add_argument("--interact", action="store_true",
+                        help="keep an interactive render window open (pvpython only)")
+    parser.add_argument("--tube-radius", type=float, default=None,
+                        help="contact tube radius (default 0.15 x the smallest particle radius)")
+    return parser.parse_args(argv)
+
+
+def open_collection(run_dir, name):
+    path = os.path.join(run_dir, name + ".pvd")
+    if not os.path.exists(path):
+        return None
+    return PVDReader(registrationName=name + ".pvd", FileName=path)
+
+
+def show_particles(particles, view):
+    """Spheres of the particles' own size: ParaView's Glyph defaults to a subset of the
+    points and spheres of radius 0.5 whatever the data, so set both explicitly."""
+    glyph = Glyph(registrationName="particle spheres", Input=particles, GlyphType="Sphere")
+    glyph.OrientationArray = ["POINTS", "No orientation array"]
+    glyph.ScaleArray = ["POINTS", "diameter"]  # unit-diameter sphere x diameter = the particle
+    glyph.ScaleFactor = 1.0
+    glyph.GlyphMode = "All Points"
+    glyph.GlyphType.Radius = 0.5
+    glyph.GlyphType.ThetaResolution = 16
+    glyph.GlyphType.PhiResolution = 12
+    display = Show(glyph, view)
+    ColorBy(display, ("POINTS", "type"))
+    type_lut = GetColorTransferFunction("type")
+    type_lut.ApplyPreset("Cool to Warm", True)
+    type_lut.RescaleTransferFunction(0.0, 1.0)
+    display.Opacity = 0.35  # see the force chains through the particles
+    return glyph, display
+
+
+def smallest_radius(particles):
+    particles.UpdatePipeline()
+    info = particles.PointData["radius"] if "radius" in particles.PointData.keys() else None
+    if info is None:
+        return 1.0
+    low = info.GetRange()[0]
+    return low if low > 0.0 else 1.0
+
+
+def show_contacts(contacts, view, radius):
+    # Tube takes polygonal data only; Extract Surface turns the .vtu's line cells (and their
+    # cell data) into polydata lines.
+    lines = ExtractSurface(registrationName="contact lines", Input=contacts)
+    tube = Tube(registrationName="contact tubes", Input=lines)
+    tube.Radius = radius
+    tube.NumberofSides = 8
+    tube.Capping = 1
+    tube.VaryRadius = "Off"  # constant radius; the colour carries |force|
+    display = Show(tube, view)
+    ColorBy(display, ("CELLS", "force_magnitude"))
+    lut = GetColorTransferFunction("force_magnitude")
+    lut.ApplyPreset("Inferno (matplotlib)", True)
+    lut.AutomaticRescaleRangeMode = "Never"  # same colours at every time step
+    lut.RescaleTransferFunction(*FORCE_RANGE)
+    GetOpacityTransferFunction("force_magnitude").RescaleTransferFunction(*FORCE_RANGE)
+    display.SetScalarBarVisibility(view, True)
+    return tube, display
+
+
+def show_box(box, view):
+    """The sheared cell as its edges. 'Outline' would draw the axis-aligned bounding box of
+    the parallelepiped, not the cell, so use the wireframe of the hexahedron."""
+    display = Show(box, view)
+    display.SetRepresentationType("Wireframe")
+    ColorBy(display, None)
+    display.AmbientColor = [0.2, 0.2, 0.2]
+    display.DiffuseColor = [0.2, 0.2, 0.2]
+    display.LineWidth = 2.0
+    return display
+
+
+def main():
+    args = parse_arguments()
+    run_dir = os.path.abspath(args.run_dir)
+    particles = open_collection(run_dir, "particles")
+    contacts = open_collection(run_dir, "contacts")
+    box = open_collection(run_dir, "box")
+    if particles is None and contacts is None:
+        raise SystemExit("no particles.pvd or contacts.pvd in " + run_dir +
+                         " (was output.vtk_every > 0?)")
+
+    view = GetActiveViewOrCreate("RenderView")
+    view.Background = [1.0, 1.0, 1.0]
+    try:  # ParaView >= 5.10: the palette background overrides Background unless told not to
+        view.UseColorPaletteForBackground = 0
+    except AttributeError:
+        pass
+    view.OrientationAxesVisibility = 1
+
+    radius = 1.0
+    if particles is not None:
+        show_particles(particles, view)
+        radius = smallest_radius(particles)
+    if contacts is not None:
+        show_contacts(contacts, view, args.tube_radius or 0.15 * radius)
+    if box is not None:
+        show_box(box, view)
+
+    # Time = strain (the .pvd timestep); start at the last frame.
+    scene = GetAnimationScene()
+    scene.UpdateAnimationUsingDataTimeSteps()
+    scene.GoToLast()
+    view.ResetCamera()
+    view.CameraPosition = [c + d for c, d in zip(view.CameraFocalPoint, [0.0, 0.0, 1.0])]
+    view.CameraViewUp = [0.0, 1.0, 0.0]  # x the flow, y the gradient, looking along -z
+    view.ResetCamera()
+    Render(view)
+
+    state = args.state if args.state is not None else os.path.join(run_dir, "densa.pvsm")
+    if state:
+        SaveState(state)
+        print("state written to " + state)
+    if args.screenshot:
+        SaveScreenshot(args.screenshot, view, ImageResolution=[1600, 1200])
+        print("screenshot written to " + args.screenshot)
+    if args.interact:
+        Interact(view)
+
+
+if __name__ == "__main__":
+    main()

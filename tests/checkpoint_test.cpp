@@ -1,0 +1,132 @@
+// Checkpoint and restart (issue: "checkpoints that never lose a run"): bitwise continuation,
+// refusal of damaged files, survival of a kill during the write.
+#include <gtest/gtest.h>
+#include <omp.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "engine/errors.hpp"
+#include "io/checkpoint.hpp"
+
+namespace densa {
+namespace {
+
+namespace fs = std::filesystem;
+
+engine::Parameters active_params() {
+  engine::Parameters p;
+  p.system.n = 250;
+  p.system.phi = 0.55;
+  p.active.fraction = 0.3;
+  p.active.force = 1.0;
+  p.active.persistence = 0.5;
+  p.run.skin = 0.05;  // rebuild often so that the restart crosses rebuilds
+  return p;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("densa_ckpt_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+bool same(const std::vector<engine::Vec3>& a, const std::vector<engine::Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+}
+
+TEST(Checkpoint, RunOf2nStepsEqualsNPlusCheckpointPlusResumePlusN) {
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    const int n = 700;
+    engine::Simulation straight(active_params());
+    straight.run_steps(2 * n);
+
+    engine::Simulation first(active_params());
+    first.run_steps(n);
+    const auto file = scratch("exact") / "checkpoint.bin";
+    io::RunState state;
+    state.correlation = engine::VelocityCorrelation(5.0, 10);
+    io::write_checkpoint(file, first, state);
+    auto loaded = io::read_checkpoint(file);
+    loaded.sim->run_steps(n);
+    const auto& a = straight.particles();
+    const auto& b = loaded.sim->particles();
+    EXPECT_TRUE(same(a.position, b.position)) << threads << " threads";
+    EXPECT_TRUE(same(a.velocity, b.velocity));
+    EXPECT_TRUE(same(a.omega, b.omega));
+    EXPECT_EQ(a.id, b.id);
+    EXPECT_EQ(straight.step_count(), loaded.sim->step_count());
+    EXPECT_GT(straight.neighbor_builds(), 2);
+  }
+}
+
+TEST(Checkpoint, DamagedOrForeignFilesAreRefused) {
+  engine::Parameters p = active_params();
+  p.system.n = 120;
+  engine::Simulation sim(p);
+  const auto dir = scratch("damaged");
+  const auto good = dir / "checkpoint.bin";
+  io::write_checkpoint(good, sim, io::RunState{0, 0, engine::VelocityCorrelation(5.0, 4)});
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  auto write = [&](const std::string& name, const std::string& content) {
+    const auto f = dir / name;
+    std::ofstream(f, std::ios::binary) << content;
+    return f;
+  };
+  auto message = [&](const fs::path& f) {
+    try {
+      io::read_checkpoint(f);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message(write("truncated.bin", bytes.substr(0, bytes.size() / 2))).find("truncated"),
+            std::string::npos);
+  std::string flipped = bytes;
+  flipped[bytes.size() - 100] ^= 0x5a;
+  EXPECT_NE(message(write("flipped.bin", flipped)).find("corrupted"), std::string::npos);
+  std::string version = bytes;
+  version[8] = 99;
+  EXPECT_NE(message(write("version.bin", version)).find("version"), std::string::npos);
+  EXPECT_NE(message(write("magic.bin", "hello world, not a checkpoint at all......")).find("magic"),
+            std::string::npos);
+  EXPECT_NE(message(dir / "missing.bin").find("cannot read"), std::string::npos);
+  EXPECT_NO_THROW(io::read_checkpoint(good));
+}
+
+TEST(Checkpoint, KillDuringWriteLeavesALoadableCheckpoint) {
+  engine::Parameters p = active_params();
+  p.system.n = 2000;  // a write takes a while
+  p.system.phi = 0.4;
+  engine::Simulation sim(p);
+  const auto dir = scratch("kill");
+  const auto file = dir / "checkpoint.bin";
+  io::RunState state{0, 0, engine::VelocityCorrelation(5.0, 4)};
+  io::write_checkpoint(file, sim, state);
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      for (;;) io::write_checkpoint(file, sim, state);  // until killed
+    }
+    usleep(static_cast<useconds_t>(20000 + 7000 * attempt));
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    EXPECT_NO_THROW(io::read_checkpoint(file)) << "attempt " << attempt;
+  }
+}
+
+}  // namespace
+}  // namespace densa

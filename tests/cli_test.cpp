@@ -1,0 +1,114 @@
+// The command-line contract (SPEC §3): exit codes, messages naming the problem, nothing written
+// on bad input, a diagnostic and the earlier output kept after a physical failure.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace densa {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string output;
+};
+
+Result densa(const std::string& args) {
+  const fs::path log = fs::path(::testing::TempDir()) / "densa_cli_output.txt";
+  const std::string cmd = std::string(DENSA_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.output = ss.str();
+  return r;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("densa_cli_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+fs::path write_config(const fs::path& dir, const std::string& text) {
+  fs::create_directories(dir);
+  const fs::path f = dir / "config.toml";
+  std::ofstream(f) << text;
+  return f;
+}
+
+TEST(Cli, UnknownKeyExitsWithCode2AndWritesNothing) {
+  const auto dir = scratch("unknown");
+  const auto cfg = write_config(dir, "[system]\nn = 200\nbogus = 1\n");
+  const auto out = dir / "out";
+  const auto r = densa("run " + cfg.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("system.bogus"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, BadValuesAreRefusedWithCode2) {
+  const auto dir = scratch("bad");
+  const auto cfg = write_config(dir, "[system]\nn = 200\n");
+  for (const std::string set :
+       {"system.phi=0.8", "system.n=-5", "contact.kn=-1", "run.dt=0.05", "system.phi=0.69"}) {
+    const auto out = dir / "out";
+    const auto r = densa("run " + cfg.string() + " --out " + out.string() + " --set " + set);
+    EXPECT_EQ(r.code, 2) << set << ": " << r.output;
+    EXPECT_NE(r.output.find(set.substr(0, set.find('='))), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << set;
+  }
+  EXPECT_EQ(densa("run /nonexistent/config.toml").code, 2);
+  EXPECT_EQ(densa("run " + cfg.string() + " --no-such-flag").code, 2);
+  EXPECT_EQ(densa("resume /nonexistent/dir").code, 2);
+}
+
+TEST(Cli, ExplosionStopsWithCode3AndKeepsTheOutput) {
+  const auto dir = scratch("explode");
+  // A time step far beyond the contact limit, forced: overlaps blow up.
+  const auto cfg =
+      write_config(dir,
+                   "[system]\nn = 200\nphi = 0.6\n[lubrication]\nenabled = false\n"
+                   "[run]\ndt = 0.2\nforce = true\n[shear]\nstrain = 1.0\nrate = 0.01\n"
+                   "[output]\nthermo_every = 0.002\ncheckpoint_every = 0\n");
+  const auto out = dir / "out";
+  const auto r = densa("run " + cfg.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("step"), std::string::npos);
+  EXPECT_NE(r.output.find("particles"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out / "failure.txt"));
+  EXPECT_TRUE(fs::exists(out / "thermo.csv"));
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+}
+
+TEST(Cli, ShortRunWritesThermoSummaryAndCheckpoint) {
+  const auto dir = scratch("short");
+  const auto cfg = write_config(dir,
+                                "[system]\nn = 200\nphi = 0.45\n[shear]\nstrain = 0.004\n"
+                                "[output]\nthermo_every = 0.001\ncheckpoint_every = 0.002\n");
+  const auto out = dir / "out";
+  const auto r = densa("run " + cfg.string() + " --out " + out.string() + " --threads 2");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"thermo.csv", "summary.json", "checkpoint.bin", "config.toml"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream in(out / "thermo.csv");
+  std::string header;
+  std::getline(in, header);
+  for (const char* col : {"strain", "time", "eta_r", "eta_r_contact", "eta_r_hydro", "sigma_xy",
+                          "pressure", "mu", "J", "z", "n_fc", "theta_s", "max_overlap"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_EQ(rows, 5);  // strain 0, 0.001, ..., 0.004
+  EXPECT_NE(r.output.find("particle-steps/s"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace densa

@@ -1,0 +1,182 @@
+// Contact (SPEC §1 item 3): Hookean collisions (contact time, restitution with and without
+// lubrication), the Coulomb limit, the tangential history kept in the tangent plane, and the
+// pair-force properties.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "engine/pair_kernels.hpp"
+#include "tests/test_helpers.hpp"
+
+namespace densa {
+namespace {
+
+using engine::Vec3;
+
+struct Collision {
+  double contact_time = 0.0;
+  double restitution = 0.0;
+};
+
+// Two equal spheres meeting head-on at relative speed 2 v.
+Collision head_on(bool lubrication, double viscosity) {
+  engine::Parameters p;
+  p.shear.rate = 0.0;
+  p.fluid.viscosity = viscosity;
+  p.lubrication.enabled = lubrication;
+  p.contact.friction = 0.0;
+  p.run.dt = 1e-4;
+  p.run.force = true;
+  const double v = 0.05, L = 20;
+  std::vector<testing_support::Sphere> s(2);
+  s[0].position = {L / 2 - 1.02, L / 2, L / 2};
+  s[1].position = {L / 2 + 1.02, L / 2, L / 2};
+  s[0].velocity = {v, 0, 0};
+  s[1].velocity = {-v, 0, 0};
+  auto sim = testing_support::make_sim(p, s, L);
+  auto gap = [&]() {
+    const auto& q = sim->particles();
+    return norm(sim->box().minimum_image(q.position[0], q.position[1]).r) - 2.0;
+  };
+  double t_in = -1, t_out = -1, v_in = 0;
+  while (sim->time() < 50.0) {
+    const double before = gap();
+    const double vrel = sim->particles().velocity[1].x - sim->particles().velocity[0].x;
+    sim->step();
+    const double after = gap();
+    if (before >= 0 && after < 0 && t_in < 0) {
+      t_in = sim->time();
+      v_in = -vrel;
+    }
+    if (before < 0 && after >= 0 && t_in > 0) {
+      t_out = sim->time();
+      break;
+    }
+  }
+  Collision c;
+  if (t_in < 0 || t_out < 0) return c;  // never touched or never separated
+  c.contact_time = t_out - t_in;
+  c.restitution = (sim->particles().velocity[1].x - sim->particles().velocity[0].x) / v_in;
+  return c;
+}
+
+TEST(Contact, HeadOnCollisionHasHookeanContactTime) {
+  const Collision c = head_on(false, 1e-6);
+  const double m = 4.0 / 3.0 * M_PI;
+  const double expected = M_PI * std::sqrt(0.5 * m / 1e4);  // pi sqrt(m_eff / k_n)
+  EXPECT_NEAR(c.contact_time, expected, 0.01 * expected);
+  EXPECT_GT(c.restitution, 0.99);  // elastic spring, negligible drag
+}
+
+TEST(Contact, LubricationMakesTheCollisionInelastic) {
+  const Collision dry = head_on(false, 0.01);
+  const Collision wet = head_on(true, 0.01);
+  ASSERT_GT(dry.restitution, 0.0);
+  EXPECT_GT(dry.restitution, 0.95);
+  // With h_min regularisation the squeeze film absorbs most of the impact.
+  EXPECT_LT(wet.restitution, 0.9 * dry.restitution);
+}
+
+engine::PairGeometry touching(double overlap) {
+  return engine::pair_geometry(Vec3{2.0 - overlap, 0, 0}, 1.0, 1.0);
+}
+
+TEST(Contact, CoulombSlidingNeverExceedsFrictionTimesNormalForce) {
+  engine::ContactModel m{1e4, 1e4, 0.5};
+  const auto g = touching(1e-3);
+  Vec3 xi{};
+  const Vec3 du{0, 1.0, 0.3};  // steady tangential slip
+  for (int step = 0; step < 1000; ++step) {
+    const auto f = engine::contact_force(m, g, du, 1e-3, xi);
+    EXPECT_LE(norm(f.tangential), m.friction * norm(f.normal) * (1 + 1e-12));
+    if (step > 100) {
+      EXPECT_TRUE(f.sliding);
+      EXPECT_NEAR(norm(f.tangential), m.friction * norm(f.normal), 1e-9);
+    }
+  }
+}
+
+TEST(Contact, SticksBelowTheCoulombLimit) {
+  engine::ContactModel m{1e4, 1e4, 1.0};
+  const auto g = touching(1e-2);  // F_n = 100
+  Vec3 xi{};
+  const Vec3 du{0, 1.0, 0};
+  // 10 steps of 1e-3: xi = 1e-2, F_t = 100 = mu F_n at the last: still sticking before it.
+  engine::ContactForce f;
+  for (int step = 0; step < 5; ++step) f = engine::contact_force(m, g, du, 1e-3, xi);
+  EXPECT_FALSE(f.sliding);
+  EXPECT_NEAR(f.tangential.y, -1e4 * 5e-3, 1e-9);
+  EXPECT_NEAR(norm(f.normal), 100.0, 1e-9);
+}
+
+TEST(Contact, FrictionlessContactHasNoTangentialForce) {
+  engine::ContactModel m{1e4, 1e4, 0.0};
+  Vec3 xi{1, 2, 3};
+  const auto f = engine::contact_force(m, touching(1e-3), Vec3{0, 1, 0}, 1e-3, xi);
+  EXPECT_EQ(norm(f.tangential), 0.0);
+  EXPECT_EQ(norm(xi), 0.0);
+}
+
+TEST(Contact, TangentialHistoryIsRotatedIntoTheTangentPlane) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 100; ++k) {
+    Vec3 n{u(rng), u(rng), u(rng)};
+    n = (1.0 / norm(n)) * n;
+    const Vec3 xi{u(rng), u(rng), u(rng)};
+    const Vec3 r = engine::rotate_into_tangent_plane(xi, n);
+    EXPECT_NEAR(dot(r, n), 0.0, 1e-14);
+    EXPECT_NEAR(norm(r), norm(xi), 1e-14);
+  }
+}
+
+TEST(Contact, SpringFollowsAPairRotatingRigidly) {
+  // A stuck contact rotating rigidly about z: the spring turns with the pair, keeps its length
+  // and so its force magnitude.
+  engine::ContactModel m{1e4, 1e4, 1.0};
+  Vec3 xi{0, 0, 1e-3};  // initial spring along z, tangent to n = x
+  const double W = 0.1, dt = 1e-3;
+  double ft0 = -1;
+  for (int step = 0; step < 2000; ++step) {
+    const double th = W * dt * step;
+    const Vec3 n{std::cos(th), std::sin(th), 0};
+    const Vec3 rij = (2.0 - 1e-3) * n;
+    const auto g = engine::pair_geometry(rij, 1.0, 1.0);
+    const Vec3 w{0, 0, W};
+    const Vec3 dlin = cross(w, rij);
+    const Vec3 du = engine::surface_velocity_difference(g, dlin, w, w);
+    const auto f = engine::contact_force(m, g, du, dt, xi);
+    if (ft0 < 0) ft0 = norm(f.tangential);
+    EXPECT_NEAR(norm(f.tangential), ft0, 1e-9);
+    EXPECT_NEAR(dot(xi, n), 0.0, 1e-12);
+  }
+}
+
+TEST(Contact, ConservesAngularMomentumAndDissipatesWhileSliding) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  engine::ContactModel m{1e4, 1e4, 0.3};
+  for (int k = 0; k < 200; ++k) {
+    Vec3 n{u(rng), u(rng), u(rng)};
+    n = (1.0 / norm(n)) * n;
+    const double ai = 1.0, aj = 1.4;
+    const Vec3 ri{u(rng), u(rng), u(rng)};
+    const Vec3 rj = ri - (ai + aj - 0.01) * n;
+    const auto g = engine::pair_geometry(ri - rj, ai, aj);
+    const Vec3 wi{u(rng), u(rng), u(rng)}, wj{u(rng), u(rng), u(rng)};
+    const Vec3 dl{u(rng), u(rng), u(rng)};
+    const Vec3 du = engine::surface_velocity_difference(g, dl, wi, wj);
+    Vec3 xi{};
+    engine::ContactForce f;
+    for (int s = 0; s < 50; ++s) f = engine::contact_force(m, g, du, 0.1, xi);  // drive to sliding
+    ASSERT_TRUE(f.sliding);
+    const Vec3 F = f.normal + f.tangential;
+    const Vec3 Ti = -g.arm_i * cross(g.n, f.tangential), Tj = -g.arm_j * cross(g.n, f.tangential);
+    EXPECT_LT(norm(cross(ri, F) - cross(rj, F) + Ti + Tj), 1e-10);
+    // Sliding friction opposes the slip: the tangential power is negative.
+    EXPECT_LE(dot(f.tangential, du), 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace densa

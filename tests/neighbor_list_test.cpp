@@ -1,0 +1,109 @@
+// The Verlet pair list against a brute-force N^2 search, at several Lees–Edwards offsets and
+// with 1 and 2 threads (STYLE: every list type against a brute-force reference).
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <random>
+#include <set>
+
+#include "engine/pair_list.hpp"
+#include "tests/test_helpers.hpp"
+
+namespace densa {
+namespace {
+
+using engine::Vec3;
+
+std::set<std::pair<std::int64_t, std::int64_t>> brute_force_pairs(const engine::ParticleStore& p,
+                                                                  const engine::LeesEdwardsBox& box,
+                                                                  const engine::PairCutoff& c) {
+  std::set<std::pair<std::int64_t, std::int64_t>> s;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const double rc = c.list_distance(p.radius[i], p.radius[j]);
+      if (norm(box.minimum_image(p.position[i], p.position[j]).r) < rc)
+        s.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});
+    }
+  return s;
+}
+
+TEST(NeighborList, MatchesBruteForceAtAnyOffsetWithOneAndTwoThreads) {
+  const double L = 16.0;
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(0, L);
+  std::vector<testing_support::Sphere> s(400);
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    s[k].position = {u(rng), u(rng), u(rng)};
+    s[k].radius = (k % 2) ? 1.4 : 1.0;
+  }
+  const auto store = testing_support::make_store(s, 1.0);
+  const engine::PairCutoff cutoff{0.5, 0.2};
+  for (double strain : {0.0, 0.13, 0.5, 0.77}) {
+    engine::LeesEdwardsBox box(L, 1e-3);
+    box.set_strain(strain);
+    const auto expect = brute_force_pairs(store, box, cutoff);
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      engine::PairList list;
+      list.build(store, box, cutoff, 1.4);
+      std::set<std::pair<std::int64_t, std::int64_t>> got;
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        const auto a = store.id[list.first()[k]], b = store.id[list.second()[k]];
+        EXPECT_TRUE(got.insert({std::min(a, b), std::max(a, b)}).second) << "duplicate pair";
+      }
+      EXPECT_EQ(got, expect) << "strain " << strain << " threads " << threads;
+      EXPECT_GT(got.size(), 100u);
+    }
+  }
+}
+
+TEST(NeighborList, IncidenceListsEveryPairOfEveryParticleInPairOrder) {
+  const double L = 12.0;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, L);
+  std::vector<testing_support::Sphere> s(150);
+  for (auto& sp : s) sp.position = {u(rng), u(rng), u(rng)};
+  const auto store = testing_support::make_store(s, 1.0);
+  engine::LeesEdwardsBox box(L, 0.0);
+  engine::PairList list;
+  list.build(store, box, engine::PairCutoff{0.5, 0.3}, 1.0);
+  std::size_t entries = 0;
+  for (std::size_t i = 0; i < store.size(); ++i) {
+    std::uint32_t last = 0;
+    for (auto e = list.incident_start()[i]; e < list.incident_start()[i + 1]; ++e) {
+      const auto entry = list.incident()[e];
+      const auto k = entry >> 1;
+      EXPECT_EQ((entry & 1U) ? list.second()[k] : list.first()[k], i);
+      EXPECT_GE(entry, last);
+      last = entry;
+      ++entries;
+    }
+  }
+  EXPECT_EQ(entries, 2 * list.size());
+}
+
+TEST(NeighborList, ContactHistorySurvivesRebuildsAndReordering) {
+  const double L = 12.0;
+  std::vector<testing_support::Sphere> s(3);
+  s[0].position = {1, 1, 1};
+  s[1].position = {2.99, 1, 1};  // touching 0
+  s[2].position = {8, 8, 8};
+  auto store = testing_support::make_store(s, 1.0);
+  engine::LeesEdwardsBox box(L, 0.0);
+  engine::PairList list;
+  const engine::PairCutoff c{0.5, 0.2};
+  list.build(store, box, c, 1.0);
+  ASSERT_EQ(list.size(), 1u);
+  list.history()[0] = Vec3{0, 1e-3, 0};  // spring of (first, second)
+  const bool first_is_zero = store.id[list.first()[0]] == 0;
+  // Reverse the particle order: the pair is found as (1, 0) now; the spring flips sign with it.
+  store.permute({2, 1, 0});
+  list.build(store, box, c, 1.0);
+  ASSERT_EQ(list.size(), 1u);
+  const bool now_first_is_zero = store.id[list.first()[0]] == 0;
+  const double sign = first_is_zero == now_first_is_zero ? 1.0 : -1.0;
+  EXPECT_NEAR(list.history()[0].y, sign * 1e-3, 1e-18);
+}
+
+}  // namespace
+}  // namespace densa

@@ -13,6 +13,12 @@ option(DENSA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DENSA_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(DENSA_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 set(DENSA_SANITIZE "" CACHE STRING "Sanitizers: '', 'address;undefined' or 'thread'")
+# x86-64-v2 (SSE4.2, 2009+) inlines floor/round in the kernels; 'native' for the build machine,
+# empty for the compiler default.
+set(DENSA_ARCH "x86-64-v2" CACHE STRING "Value for -march (empty: compiler default)")
+if(DENSA_ARCH)
+  add_compile_options(-march=${DENSA_ARCH})
+endif()
 
 # Warnings on for our own code; third-party headers come in as SYSTEM includes.
 add_library(densa_warnings INTERFACE)
@@ -23,6 +29,11 @@ if(DENSA_SANITIZE)
   string(REPLACE ";" "," _san "${DENSA_SANITIZE}")
   add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${_san})
+endif()
+# Fuzzing (fuzz/, docs/reliability.md): clang only; the libraries get coverage instrumentation,
+# the fuzz targets link libFuzzer's main.
+if(DENSA_BUILD_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(OpenMP REQUIRED)
@@ -50,4 +61,7 @@ endif()
 if(DENSA_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(DENSA_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -30,7 +30,14 @@ int main(int argc, char** argv) {
   densa::app::register_extra_commands(app, exit_code);
 
   try {
+    // Subcommands registered with callbacks (render, bench) run inside parse().
     app.parse(argc, argv);
+    if (run_cmd->parsed()) return densa::app::run_command(run, densa::app::render_hook());
+    if (resume_cmd->parsed()) {
+      if (strain_opt->count() > 0) resume.strain = resume_strain;
+      return densa::app::resume_command(resume, densa::app::render_hook());
+    }
+    return exit_code;
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -38,14 +45,6 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;
-  }
-  try {
-    if (run_cmd->parsed()) return densa::app::run_command(run, densa::app::render_hook());
-    if (resume_cmd->parsed()) {
-      if (strain_opt->count() > 0) resume.strain = resume_strain;
-      return densa::app::resume_command(resume, densa::app::render_hook());
-    }
-    return exit_code;
   } catch (const densa::InputError& e) {
     std::cerr << "densa: error: " << e.what() << "\n";
     return 2;

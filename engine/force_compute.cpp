@@ -60,13 +60,10 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
     const double a_min = ai < aj ? ai : aj;
     const double reach = ai + aj + reach_extra * a_min;
     if (d2 >= reach * reach) {
+      // Apart: only the state is written; every reader skips apart pairs.
       out.state[k] = kPairApart;
-      out.contact[k] = Vec3{};
-      out.hydro[k] = Vec3{};
-      out.torque_unit[k] = Vec3{};
-      out.normal[k] = 0.0;
-      out.tangential[k] = 0.0;
-      history[k] = Vec3{};
+      Vec3& xi = history[k];
+      if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0) xi = Vec3{};
       continue;
     }
     const PairGeometry g = pair_geometry(img.r, ai, aj);
@@ -121,6 +118,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
     for (std::uint32_t e = start[i]; e < start[i + 1]; ++e) {
       const std::uint32_t entry = incident[e];
       const std::uint32_t k = entry >> 1;
+      if (out.state[k] == kPairApart) continue;
       const Vec3 fk = out.contact[k] + out.hydro[k];
       if (entry & 1U) {
         f -= fk;

@@ -1,6 +1,7 @@
 // Per-pair results of the last force evaluation (structure of arrays, indexed like the pair
-// list). One place feeds the per-particle sums, the stress, the VTK contact network and the
-// renderer.
+// list). Only `state` is meaningful for a pair that is apart: the other arrays then hold stale
+// values and every reader checks the state first. One place feeds the per-particle sums, the
+// stress, the VTK contact network and the renderer.
 #pragma once
 
 #include <cstdint>

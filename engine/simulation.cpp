@@ -122,15 +122,10 @@ void Simulation::refresh() {
   (void)t0;
 }
 
-bool Simulation::needs_rebuild() const {
+bool Simulation::needs_rebuild(double m2) const {
   // A pair separation changes by the non-affine displacements of both particles plus the
   // affine part rate * r_y * t (|r_y| below the list distance): rebuild before the sum can
-  // exceed the skin.
-  double m2 = 0.0;
-  const auto& disp = particles_.displacement;
-  const std::size_t n = disp.size();
-#pragma omp parallel for schedule(static) reduction(max : m2) if (n >= kParallelThreshold)
-  for (std::size_t i = 0; i < n; ++i) m2 = std::max(m2, norm2(disp[i]));
+  // exceed the skin. m2 = max |non-affine displacement|^2 since the last build.
   const double affine =
       params_.shear.rate * cutoff_.list_distance(max_radius_, max_radius_) * (time_ - build_time_);
   return 2.0 * std::sqrt(m2) + affine > cutoff_.skin;
@@ -162,6 +157,7 @@ void Simulation::check_health(const ForceStats& s) {
   std::int64_t worst = -1;
   double worst_overlap = -1.0;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    if (pf.state[k] == kPairApart) continue;
     const auto i = pairs_.first()[k], j = pairs_.second()[k];
     const double ov =
         pf.normal[k] / params_.contact.kn / std::min(particles_.radius[i], particles_.radius[j]);
@@ -200,7 +196,8 @@ void Simulation::step() {
   ++step_;
   time_ = static_cast<double>(step_) * dt_;
   box_.set_strain(strain());
-#pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
+  double max_disp2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_disp2) if (n >= kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] += (half / p.mass[i]) * p.force[i];
     p.omega[i] += (half / p.inertia[i]) * p.torque[i];
@@ -208,12 +205,13 @@ void Simulation::step() {
     Vec3 na = p.velocity[i];
     na.x -= rate * p.position[i].y;
     p.displacement[i] += dt_ * na;
+    max_disp2 = std::max(max_disp2, norm2(p.displacement[i]));
     p.position[i] += dt_ * p.velocity[i];
     box_.wrap(p.position[i], p.velocity[i]);
   }
   const double t1 = omp_get_wtime();
   timers_.integrate += t1 - t0;
-  if (needs_rebuild()) rebuild_neighbors();
+  if (needs_rebuild(max_disp2)) rebuild_neighbors();
   last_stats_ = forces_.compute(p, pairs_, box_, activity_, time_, dt_);
   timers_.pair += forces_.pair_seconds;
   timers_.reduce += forces_.reduce_seconds;

@@ -71,7 +71,7 @@ class Simulation {
 
  private:
   void check_health(const ForceStats& s);
-  bool needs_rebuild() const;
+  bool needs_rebuild(double max_displacement2) const;
   void rebuild_neighbors();
   void spatial_sort();
 

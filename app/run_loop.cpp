@@ -50,6 +50,8 @@ void print_end_summary(std::ostream& log, const io::RunTimings& t, const nlohman
   log << fmt::format("Performance: {:.4g} steps/s, {:.4g} particle-steps/s, {} neighbour builds\n",
                      static_cast<double>(t.steps) / total, t.particle_steps_per_second(),
                      t.neighbor_builds);
+  log << fmt::format("Load imbalance of the pair pass between threads: {:.1f} %\n",
+                     100.0 * t.load_imbalance);
   log << "Section  |   time (s) |  %total\n";
   const std::pair<const char*, double> rows[] = {
       {"Neigh", k.neighbor},  {"Pair", k.pair},     {"Reduce", k.reduce},
@@ -175,6 +177,7 @@ int run_loop(RunContext& ctx) {
   t.particles = static_cast<std::int64_t>(sim.particles().size());
   t.threads = ctx.threads;
   t.neighbor_builds = sim.neighbor_builds() - builds_before;
+  t.load_imbalance = sim.forces().pair_load_imbalance();
   const auto& now = sim.timers();
   t.kernels.neighbor = now.neighbor - timers_before.neighbor;
   t.kernels.pair = now.pair - timers_before.pair;

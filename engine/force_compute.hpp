@@ -38,6 +38,9 @@ class ForceCompute {
   double drag_coefficient(double radius) const;             // 6 pi eta a
   double rotational_drag_coefficient(double radius) const;  // 8 pi eta a^3
 
+  // Busy time of the slowest thread over the mean, minus 1, in the pair pass (0: balanced).
+  double pair_load_imbalance() const;
+
   double pair_seconds = 0.0;
   double reduce_seconds = 0.0;
 
@@ -47,6 +50,10 @@ class ForceCompute {
   bool lubrication_on_ = true;
   double viscosity_ = 0.1;
   PairForces pair_forces_;
+  double squeeze_pref_[2][2] = {{0, 0}, {0, 0}};
+  double shear_pref_[2][2] = {{0, 0}, {0, 0}};
+  std::int64_t table_build_ = -1;
+  std::vector<double> thread_pair_seconds_;
 };
 
 }  // namespace densa::engine

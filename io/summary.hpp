@@ -22,6 +22,7 @@ struct RunTimings {
   std::int64_t particles = 0;
   int threads = 1;
   std::int64_t neighbor_builds = 0;
+  double load_imbalance = 0.0;  // pair pass: slowest thread / mean - 1
   engine::KernelTimers kernels;
   double particle_steps_per_second() const {
     return loop_seconds > 0

@@ -1,0 +1,570 @@
+#include "render/offscreen_renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include <fmt/core.h>
+#include <vtkActor.h>
+#include <vtkActor2D.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCommand.h>
+#include <vtkCoordinate.h>
+#include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkLookupTable.h>
+#include <vtkNew.h>
+#include <vtkOpenGLSphereMapper.h>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkPolyDataMapper2D.h>
+#include <vtkProperty.h>
+#include <vtkProperty2D.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkTubeFilter.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkWindowToImageFilter.h>
+
+#include "render/colormap.hpp"
+#include "render/gl_binding_check.hpp"
+#include "render/osmesa_context.hpp"
+
+namespace densa::render {
+namespace {
+
+// Spheres are drawn at this fraction of their radius: at full size they would hide the
+// centre-to-centre chains running inside them.
+constexpr double sphere_scale = 0.35;
+constexpr Rgb8 passive_colour{190, 190, 190};
+constexpr Rgb8 active_colour{40, 110, 200};
+
+// Layout of the overlay, in normalized viewport coordinates.
+constexpr double bar_x0 = 0.885, bar_x1 = 0.915, bar_y0 = 0.20, bar_y1 = 0.80;
+constexpr int bar_labels = 6;  // 0, cap/5, ..., cap
+
+// A font with Greek letters and "≥" (VTK's built-in Arial has neither).
+std::string find_unicode_font() {
+  for (const char* f :
+       {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf",
+        "/usr/share/fonts/dejavu/DejaVuSans.ttf"}) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(f, ec)) return f;
+  }
+  return {};
+}
+
+// ASCII stand-ins for the symbols we use, when no Unicode font is available.
+std::string ascii_fallback(std::string s) {
+  const std::pair<const char*, const char*> map[] = {
+      {"φ", "phi"}, {"τ", "tau"}, {"μ", "mu"}, {"γ", "strain"}, {"≥", ">="}};
+  for (const auto& [from, to] : map) {
+    const std::string f = from;
+    for (auto pos = s.find(f); pos != std::string::npos; pos = s.find(f, pos)) {
+      s.replace(pos, f.size(), to);
+    }
+  }
+  return s;
+}
+
+class ErrorFlag : public vtkCommand {
+ public:
+  static ErrorFlag* New() { return new ErrorFlag; }
+  void Execute(vtkObject*, unsigned long, void* call_data) override {
+    failed = true;
+    if (message.empty() && call_data) message = static_cast<const char*>(call_data);
+  }
+  bool failed = false;
+  std::string message;
+};
+
+// The length scale of the scene: the box, else the extent of what is drawn, else 1.
+double scene_length(const ForceChainScene& scene) {
+  if (scene.box_length > 0.0) return scene.box_length;
+  double extent = 0.0;
+  for (const auto& s : scene.segments) {
+    for (int a = 0; a < 3; ++a) extent = std::max({extent, std::abs(s.from[a]), std::abs(s.to[a])});
+  }
+  for (const auto& g : scene.spheres) {
+    for (int a = 0; a < 3; ++a) extent = std::max(extent, std::abs(g.centre[a]) + g.radius);
+  }
+  return extent > 0.0 ? extent : 1.0;
+}
+
+}  // namespace
+
+struct OffscreenRenderer::Impl {
+  Impl(int width, int height);
+  ~Impl();
+  void draw(const ForceChainScene& scene, const RenderOptions& options);
+
+  void update_chains(const ForceChainScene& scene, const RenderOptions& options, double length);
+  void update_spheres(const ForceChainScene& scene, const RenderOptions& options, double length);
+  void update_box(const ForceChainScene& scene);
+  void update_overlay(const ForceChainScene& scene, const RenderOptions& options);
+  void update_camera(const ForceChainScene& scene, const RenderOptions& options, double length);
+  void style_text(vtkTextProperty* p, double size) const;
+
+  OsmesaContext context;  // first: destroyed last
+  std::string font_file = find_unicode_font();
+  vtkNew<vtkCallbackCommand> make_current;
+  vtkNew<vtkCallbackCommand> is_current;
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+
+  vtkNew<vtkLookupTable> lut;
+  vtkNew<vtkPolyData> chain_data;
+  vtkNew<vtkTubeFilter> tubes;
+  vtkNew<vtkPolyDataMapper> chain_mapper;
+  vtkNew<vtkActor> chain_actor;
+
+  vtkNew<vtkPolyData> sphere_data;
+  vtkNew<vtkOpenGLSphereMapper> sphere_mapper;
+  vtkNew<vtkActor> sphere_actor;
+
+  vtkNew<vtkPolyData> box_data;
+  vtkNew<vtkPolyDataMapper> box_mapper;
+  vtkNew<vtkActor> box_actor;
+
+  vtkNew<vtkTextActor> title;
+  vtkNew<vtkPolyData> bar_data;
+  vtkNew<vtkPolyDataMapper2D> bar_mapper;
+  vtkNew<vtkActor2D> bar_actor;
+  vtkNew<vtkPolyData> bar_frame_data;
+  vtkNew<vtkPolyDataMapper2D> bar_frame_mapper;
+  vtkNew<vtkActor2D> bar_frame_actor;
+  vtkNew<vtkTextActor> bar_title;
+  std::vector<vtkSmartPointer<vtkTextActor>> bar_label;
+
+  vtkNew<vtkWindowToImageFilter> grab;
+  vtkNew<vtkPNGWriter> png;
+};
+
+OffscreenRenderer::Impl::Impl(int width, int height) : context(width, height) {
+  // The window draws into the OSMesa context: VTK asks through these two events whether the
+  // context is current and to make it so.
+  make_current->SetClientData(&context);
+  make_current->SetCallback([](vtkObject*, unsigned long, void* client, void*) {
+    try {
+      static_cast<OsmesaContext*>(client)->make_current();
+    } catch (const std::exception&) {
+      // VTK cannot take an exception here; the next draw() reports the failure.
+    }
+  });
+  is_current->SetClientData(&context);
+  is_current->SetCallback([](vtkObject*, unsigned long, void* client, void* call_data) {
+    *static_cast<bool*>(call_data) = static_cast<OsmesaContext*>(client)->is_current();
+  });
+  window->AddObserver(vtkCommand::WindowMakeCurrentEvent, make_current);
+  window->AddObserver(vtkCommand::WindowIsCurrentEvent, is_current);
+  window->SetSize(width, height);
+  window->SetMultiSamples(0);  // MSAA costs ~4x per frame on llvmpipe; FXAA instead
+  window->AddRenderer(renderer);
+  if (!window->InitializeFromCurrentContext()) {
+    throw std::runtime_error(
+        "VTK cannot use the OSMesa context (needs OpenGL 3.2; see "
+        "docs/rendering.md)");
+  }
+
+  renderer->SetBackground(1.0, 1.0, 1.0);
+  renderer->SetBackgroundAlpha(1.0);
+  renderer->UseFXAAOn();
+
+  // Force chains: flat (unlit) tubes coloured by |F_c| through a clamped lookup table.
+  lut->SetNumberOfTableValues(colormap_size);
+  lut->SetTableRange(0.0, 0.5);
+  for (int k = 0; k < colormap_size; ++k) {
+    const Rgb8 c = colormap_entry(k);
+    lut->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
+  }
+  lut->SetRampToLinear();
+  lut->UseBelowRangeColorOff();
+  lut->UseAboveRangeColorOff();  // out-of-range values clamp to the end colours
+  tubes->SetInputData(chain_data);
+  tubes->SetNumberOfSides(8);
+  tubes->CappingOff();
+  chain_mapper->SetInputConnection(tubes->GetOutputPort());
+  chain_mapper->SetLookupTable(lut);
+  chain_mapper->SetScalarModeToUseCellData();
+  chain_mapper->SetColorModeToMapScalars();
+  chain_mapper->ScalarVisibilityOn();
+  chain_actor->SetMapper(chain_mapper);
+  chain_actor->GetProperty()->LightingOff();
+  renderer->AddActor(chain_actor);
+
+  // Spheres: impostors (a quad per vertex cell), radius from a float point array.
+  sphere_mapper->SetInputData(sphere_data);
+  sphere_mapper->SetScaleArray("radius");
+  sphere_mapper->SetScalarModeToUsePointFieldData();
+  sphere_mapper->SelectColorArray("colour");
+  sphere_mapper->SetColorModeToDirectScalars();
+  sphere_mapper->ScalarVisibilityOn();
+  sphere_actor->SetMapper(sphere_mapper);
+  sphere_actor->GetProperty()->SetAmbient(0.3);
+  sphere_actor->GetProperty()->SetDiffuse(0.7);
+  sphere_actor->GetProperty()->SetSpecular(0.1);
+  renderer->AddActor(sphere_actor);
+
+  // The sheared cell: 12 black edges.
+  box_mapper->SetInputData(box_data);
+  box_mapper->ScalarVisibilityOff();
+  box_actor->SetMapper(box_mapper);
+  box_actor->GetProperty()->SetColor(0.0, 0.0, 0.0);
+  box_actor->GetProperty()->LightingOff();
+  box_actor->GetProperty()->SetLineWidth(2.0);
+  renderer->AddActor(box_actor);
+
+  // Colour bar: 256 quads in normalized viewport coordinates, a frame, labels, a title.
+  vtkNew<vtkCoordinate> normalized;
+  normalized->SetCoordinateSystemToNormalizedViewport();
+  {
+    vtkNew<vtkPoints> pts;
+    vtkNew<vtkCellArray> quads;
+    vtkNew<vtkUnsignedCharArray> colours;
+    colours->SetNumberOfComponents(3);
+    for (int k = 0; k <= colormap_size; ++k) {
+      const double y = bar_y0 + (bar_y1 - bar_y0) * k / colormap_size;
+      pts->InsertNextPoint(bar_x0, y, 0.0);
+      pts->InsertNextPoint(bar_x1, y, 0.0);
+    }
+    for (vtkIdType k = 0; k < colormap_size; ++k) {
+      const vtkIdType q[4] = {2 * k, 2 * k + 1, 2 * k + 3, 2 * k + 2};
+      quads->InsertNextCell(4, q);
+      const Rgb8 c = colormap_entry(static_cast<int>(k));
+      colours->InsertNextTypedTuple(c.data());
+    }
+    bar_data->SetPoints(pts);
+    bar_data->SetPolys(quads);
+    bar_data->GetCellData()->SetScalars(colours);
+  }
+  bar_mapper->SetInputData(bar_data);
+  bar_mapper->SetTransformCoordinate(normalized);
+  bar_mapper->SetScalarModeToUseCellData();
+  bar_mapper->SetColorModeToDirectScalars();
+  bar_actor->SetMapper(bar_mapper);
+  renderer->AddActor2D(bar_actor);
+  {
+    vtkNew<vtkPoints> pts;
+    pts->InsertNextPoint(bar_x0, bar_y0, 0.0);
+    pts->InsertNextPoint(bar_x1, bar_y0, 0.0);
+    pts->InsertNextPoint(bar_x1, bar_y1, 0.0);
+    pts->InsertNextPoint(bar_x0, bar_y1, 0.0);
+    vtkNew<vtkCellArray> loop;
+    const vtkIdType ids[5] = {0, 1, 2, 3, 0};
+    loop->InsertNextCell(5, ids);
+    bar_frame_data->SetPoints(pts);
+    bar_frame_data->SetLines(loop);
+  }
+  bar_frame_mapper->SetInputData(bar_frame_data);
+  bar_frame_mapper->SetTransformCoordinate(normalized);
+  bar_frame_actor->SetMapper(bar_frame_mapper);
+  bar_frame_actor->GetProperty()->SetColor(0.0, 0.0, 0.0);
+  bar_frame_actor->GetProperty()->SetLineWidth(1.5);
+  renderer->AddActor2D(bar_frame_actor);
+  for (int k = 0; k < bar_labels; ++k) {
+    auto label = vtkSmartPointer<vtkTextActor>::New();
+    label->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    label->SetPosition(bar_x1 + 0.008, bar_y0 + (bar_y1 - bar_y0) * k / (bar_labels - 1));
+    renderer->AddActor2D(label);
+    bar_label.push_back(label);
+  }
+  bar_title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  bar_title->SetPosition(0.5 * (bar_x0 + bar_x1), bar_y1 + 0.03);
+  renderer->AddActor2D(bar_title);
+  title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  title->SetPosition(0.02, 0.975);
+  renderer->AddActor2D(title);
+
+  // Read-back of what was just drawn (no second render), PNG with fast compression.
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->ShouldRerenderOff();
+  png->SetInputConnection(grab->GetOutputPort());
+  png->SetCompressionLevel(1);
+}
+
+OffscreenRenderer::Impl::~Impl() {
+  // GL resources go while the context is current; the context itself goes last (member order).
+  try {
+    context.make_current();
+  } catch (const std::exception&) {
+  }
+  window->Finalize();
+}
+
+void OffscreenRenderer::Impl::style_text(vtkTextProperty* p, double size) const {
+  p->SetColor(0.0, 0.0, 0.0);
+  p->SetFontSize(std::max(8, static_cast<int>(std::lround(size))));
+  if (!font_file.empty()) {
+    p->SetFontFamily(VTK_FONT_FILE);
+    p->SetFontFile(font_file.c_str());
+  } else {
+    p->SetFontFamilyToArial();
+  }
+}
+
+void OffscreenRenderer::Impl::update_chains(const ForceChainScene& scene,
+                                            const RenderOptions& options, double length) {
+  const double z_mid = 0.5 * length;
+  const double half_slab = 0.5 * options.slab;
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToFloat();
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkDoubleArray> force;
+  force->SetName("force_magnitude");
+  vtkNew<vtkFloatArray> radius;
+  radius->SetName("radius");
+  pts->Allocate(static_cast<vtkIdType>(2 * scene.segments.size()));
+  for (const ChainSegment& s : scene.segments) {
+    if (options.slab > 0.0 && std::abs(0.5 * (s.from[2] + s.to[2]) - z_mid) > half_slab) continue;
+    const vtkIdType a = pts->InsertNextPoint(s.from.data());
+    const vtkIdType b = pts->InsertNextPoint(s.to.data());
+    const vtkIdType ids[2] = {a, b};
+    lines->InsertNextCell(2, ids);
+    force->InsertNextValue(s.force);
+    if (options.scale_width) {
+      // Radius from 0.3 to 1.5 x chain_radius as |F_c| goes from 0 to the cap.
+      const double t = options.cap > 0.0 ? std::clamp(s.force / options.cap, 0.0, 1.0) : 1.0;
+      const auto r = static_cast<float>(options.chain_radius * (0.3 + 1.2 * t));
+      radius->InsertNextValue(r);
+      radius->InsertNextValue(r);
+    }
+  }
+  chain_data->Initialize();
+  chain_data->SetPoints(pts);
+  chain_data->SetLines(lines);
+  chain_data->GetCellData()->SetScalars(force);
+  if (options.scale_width) {
+    chain_data->GetPointData()->SetScalars(radius);
+    tubes->SetVaryRadiusToVaryRadiusByAbsoluteScalar();
+  } else {
+    tubes->SetVaryRadiusToVaryRadiusOff();
+  }
+  tubes->SetRadius(options.chain_radius);
+  chain_mapper->SetScalarRange(0.0, options.cap);
+  lut->SetTableRange(0.0, options.cap);
+  chain_actor->SetVisibility(lines->GetNumberOfCells() > 0);
+}
+
+void OffscreenRenderer::Impl::update_spheres(const ForceChainScene& scene,
+                                             const RenderOptions& options, double length) {
+  sphere_data->Initialize();
+  if (!options.particles || scene.spheres.empty()) {
+    sphere_actor->SetVisibility(false);
+    return;
+  }
+  const double z_mid = 0.5 * length;
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToFloat();
+  vtkNew<vtkCellArray> verts;
+  vtkNew<vtkFloatArray> radius;  // must be float for vtkOpenGLSphereMapper
+  radius->SetName("radius");
+  vtkNew<vtkUnsignedCharArray> colour;
+  colour->SetName("colour");
+  colour->SetNumberOfComponents(3);
+  for (const SphereGlyph& g : scene.spheres) {
+    if (options.slab > 0.0 && std::abs(g.centre[2] - z_mid) > 0.5 * options.slab) continue;
+    const vtkIdType id = pts->InsertNextPoint(g.centre.data());
+    verts->InsertNextCell(1, &id);
+    radius->InsertNextValue(static_cast<float>(sphere_scale * g.radius));
+    colour->InsertNextTypedTuple((g.active ? active_colour : passive_colour).data());
+  }
+  sphere_data->SetPoints(pts);
+  sphere_data->SetVerts(verts);
+  sphere_data->GetPointData()->AddArray(radius);
+  sphere_data->GetPointData()->AddArray(colour);
+  sphere_actor->SetVisibility(verts->GetNumberOfCells() > 0);
+}
+
+void OffscreenRenderer::Impl::update_box(const ForceChainScene& scene) {
+  box_data->Initialize();
+  if (!(scene.box_length > 0.0)) {
+    box_actor->SetVisibility(false);
+    return;
+  }
+  const double l = scene.box_length;
+  vtkNew<vtkPoints> pts;
+  for (int k = 0; k < 8; ++k) {  // corner k = (x, y, z) bits, top face shifted by the offset
+    const double x = (k & 1) ? l : 0.0, y = (k & 2) ? l : 0.0, z = (k & 4) ? l : 0.0;
+    pts->InsertNextPoint(x + scene.box_offset * y / l, y, z);
+  }
+  vtkNew<vtkCellArray> edges;
+  for (int a = 0; a < 8; ++a) {
+    for (int bit : {1, 2, 4}) {
+      if (a & bit) continue;
+      const vtkIdType ids[2] = {a, a | bit};
+      edges->InsertNextCell(2, ids);
+    }
+  }
+  box_data->SetPoints(pts);
+  box_data->SetLines(edges);
+  box_actor->SetVisibility(true);
+}
+
+void OffscreenRenderer::Impl::update_overlay(const ForceChainScene& scene,
+                                             const RenderOptions& options) {
+  const double scale = context.height() / 1200.0;
+  auto text = [this](std::string s) {
+    return font_file.empty() ? ascii_fallback(std::move(s)) : s;
+  };
+
+  std::string line = options.title;
+  if (line.empty()) {
+    line = scene.label;
+    if (!line.empty()) line += "   ";
+    line += fmt::format("γ = {:.4g}", scene.strain);
+  }
+  title->SetInput(text(line).c_str());
+  style_text(title->GetTextProperty(), 30.0 * scale);
+  title->GetTextProperty()->SetJustificationToLeft();
+  title->GetTextProperty()->SetVerticalJustificationToTop();
+
+  for (int k = 0; k < bar_labels; ++k) {
+    const double value = options.cap * k / (bar_labels - 1);
+    const std::string s =
+        k + 1 == bar_labels ? fmt::format("≥ {:g}", value) : fmt::format("{:g}", value);
+    bar_label[static_cast<std::size_t>(k)]->SetInput(text(s).c_str());
+    vtkTextProperty* p = bar_label[static_cast<std::size_t>(k)]->GetTextProperty();
+    style_text(p, 24.0 * scale);
+    p->SetJustificationToLeft();
+    p->SetVerticalJustificationToCentered();
+  }
+  bar_title->SetInput("|F_c|");
+  style_text(bar_title->GetTextProperty(), 26.0 * scale);
+  bar_title->GetTextProperty()->SetJustificationToCentered();
+  bar_title->GetTextProperty()->SetVerticalJustificationToBottom();
+}
+
+void OffscreenRenderer::Impl::update_camera(const ForceChainScene& scene,
+                                            const RenderOptions& options, double length) {
+  const double offset = scene.box_length > 0.0 ? scene.box_offset : 0.0;
+  const double x_min = std::min(0.0, offset), x_max = length + std::max(0.0, offset);
+  const double aspect = static_cast<double>(context.width()) / context.height();
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->SetViewUp(0.0, 1.0, 0.0);
+  if (options.view == RenderOptions::View::xy) {
+    // The cell fills [0.04, 0.84] x [0.05, 0.90] of the picture at most, leaving room for the
+    // title above and the colour bar on the right.
+    constexpr double fit_x = 0.80, fit_y = 0.85, centre_x = 0.44, centre_y = 0.475;
+    const double wx = x_max - x_min, wy = length;
+    const double s = std::max(wx / (fit_x * 2.0 * aspect), wy / (fit_y * 2.0));
+    const double fx = 0.5 * (x_min + x_max) + (0.5 - centre_x) * 2.0 * s * aspect;
+    const double fy = 0.5 * length + (0.5 - centre_y) * 2.0 * s;
+    camera->ParallelProjectionOn();
+    camera->SetParallelScale(s);
+    camera->SetFocalPoint(fx, fy, 0.5 * length);
+    camera->SetPosition(fx, fy, 0.5 * length + 4.0 * length);
+    camera->SetWindowCenter(0.0, 0.0);
+  } else {
+    // Oblique perspective: from the front-right-top, the whole cell inside the view cone.
+    constexpr double view_angle = 30.0;
+    const double c[3] = {0.5 * (x_min + x_max), 0.5 * length, 0.5 * length};
+    const double d[3] = {0.55, 0.45, 0.70};
+    const double dn = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    const double half_diagonal =
+        0.5 * std::sqrt((x_max - x_min) * (x_max - x_min) + 2.0 * length * length);
+    const double distance = half_diagonal / std::sin(0.5 * view_angle * std::numbers::pi / 180.0);
+    camera->ParallelProjectionOff();
+    camera->SetViewAngle(view_angle);
+    camera->SetFocalPoint(c);
+    camera->SetPosition(c[0] + distance * d[0] / dn, c[1] + distance * d[1] / dn,
+                        c[2] + distance * d[2] / dn);
+    camera->SetWindowCenter(0.12, 0.0);  // shift the cell left of the colour bar
+  }
+  camera->OrthogonalizeViewUp();
+  renderer->ResetCameraClippingRange(x_min - length, x_max + length, -length, 2.0 * length, -length,
+                                     2.0 * length);
+}
+
+void OffscreenRenderer::Impl::draw(const ForceChainScene& scene, const RenderOptions& options) {
+  if (options.width <= 0 || options.height <= 0) {
+    throw std::runtime_error(fmt::format("bad image size {}x{}", options.width, options.height));
+  }
+  if (options.width != context.width() || options.height != context.height()) {
+    context.resize(options.width, options.height);
+    window->SetSize(options.width, options.height);
+  }
+  context.make_current();
+  const double length = scene_length(scene);
+  update_chains(scene, options, length);
+  update_spheres(scene, options, length);
+  update_box(scene);
+  update_overlay(scene, options);
+  update_camera(scene, options, length);
+  window->Render();
+  grab->Modified();
+  grab->Update();
+}
+
+OffscreenRenderer::OffscreenRenderer(int width, int height) {
+  check_gl_binding();
+  impl_ = std::make_unique<Impl>(width, height);
+}
+
+OffscreenRenderer::~OffscreenRenderer() = default;
+
+RgbImage OffscreenRenderer::render(const ForceChainScene& scene, const RenderOptions& options) {
+  impl_->draw(scene, options);
+  vtkImageData* image = impl_->grab->GetOutput();
+  int dims[3];
+  image->GetDimensions(dims);
+  auto* scalars = vtkUnsignedCharArray::SafeDownCast(image->GetPointData()->GetScalars());
+  if (!scalars || scalars->GetNumberOfComponents() != 3) {
+    throw std::runtime_error("could not read the picture back");
+  }
+  RgbImage out;
+  out.width = dims[0];
+  out.height = dims[1];
+  const std::size_t row = static_cast<std::size_t>(out.width) * 3;
+  out.rgb.resize(row * static_cast<std::size_t>(out.height));
+  const unsigned char* src = scalars->GetPointer(0);
+  for (int y = 0; y < out.height; ++y) {  // VTK's rows start at the bottom
+    std::copy_n(src + static_cast<std::size_t>(out.height - 1 - y) * row, row,
+                out.rgb.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y) * row));
+  }
+  return out;
+}
+
+void OffscreenRenderer::render_png(const ForceChainScene& scene, const RenderOptions& options,
+                                   const std::string& png_path) {
+  const std::filesystem::path parent = std::filesystem::path(png_path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+    throw std::runtime_error("cannot write " + png_path + ": no directory " + parent.string());
+  }
+  impl_->draw(scene, options);
+  vtkNew<ErrorFlag> errors;
+  const unsigned long tag = impl_->png->AddObserver(vtkCommand::ErrorEvent, errors);
+  impl_->png->SetFileName(png_path.c_str());
+  impl_->png->Write();
+  impl_->png->RemoveObserver(tag);
+  if (errors->failed || impl_->png->GetErrorCode() != 0) {
+    throw std::runtime_error("cannot write " + png_path);
+  }
+}
+
+std::array<double, 2> OffscreenRenderer::world_to_pixel(const io::Vec3d& p) const {
+  vtkRenderer* r = impl_->renderer;
+  r->SetWorldPoint(p[0], p[1], p[2], 1.0);
+  r->WorldToDisplay();
+  double d[3];
+  r->GetDisplayPoint(d);
+  return {d[0], impl_->context.height() - d[1]};
+}
+
+}  // namespace densa::render

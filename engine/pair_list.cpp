@@ -17,13 +17,12 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
                      double max_radius) {
   // Carry the history of every pair with a nonzero spring, keyed by ids.
   std::vector<std::pair<std::uint64_t, Vec3>> carried;
-  // The ids recorded at the last build: the store may have been reordered since.
-  for (std::size_t k = 0; k < id_i_.size(); ++k) {
+  for (std::size_t k = 0; k < i_.size(); ++k) {
     const Vec3& xi = history_[k];
     if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0) {
       // Keyed by ids; the spring belongs to (first, second), so store it oriented by id order.
-      const bool flipped = id_i_[k] > id_j_[k];
-      carried.emplace_back(pair_key(id_i_[k], id_j_[k]), flipped ? -xi : xi);
+      const bool flipped = p.id[i_[k]] > p.id[j_[k]];
+      carried.emplace_back(pair_key(p.id[i_[k]], p.id[j_[k]]), flipped ? -xi : xi);
     }
   }
   std::sort(carried.begin(), carried.end(),
@@ -77,17 +76,18 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     }
   }
   build_incidence(n);
-  record_ids(p.id);
   ++builds_;
 }
 
-void PairList::record_ids(const std::vector<std::int64_t>& ids) {
-  id_i_.resize(i_.size());
-  id_j_.resize(i_.size());
+void PairList::remap(const std::vector<std::uint32_t>& order) {
+  std::vector<std::uint32_t> new_index(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    new_index[order[k]] = static_cast<std::uint32_t>(k);
   for (std::size_t k = 0; k < i_.size(); ++k) {
-    id_i_[k] = ids[i_[k]];
-    id_j_[k] = ids[j_[k]];
+    i_[k] = new_index[i_[k]];
+    j_[k] = new_index[j_[k]];
   }
+  build_incidence(order.size());
 }
 
 void PairList::build_incidence(std::size_t n) {
@@ -106,14 +106,12 @@ void PairList::build_incidence(std::size_t n) {
 }
 
 void PairList::assign(std::vector<std::uint32_t> i, std::vector<std::uint32_t> j,
-                      std::vector<Vec3> xi, const std::vector<std::int64_t>& ids,
-                      std::int64_t builds) {
+                      std::vector<Vec3> xi, std::size_t n_particles, std::int64_t builds) {
   i_ = std::move(i);
   j_ = std::move(j);
   history_ = std::move(xi);
   builds_ = builds;
-  build_incidence(ids.size());
-  record_ids(ids);
+  build_incidence(n_particles);
 }
 
 }  // namespace densa::engine

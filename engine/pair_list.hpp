@@ -44,15 +44,16 @@ class PairList {
 
   // Replace the whole list (checkpoint restore); rebuilds the incidence lists.
   void assign(std::vector<std::uint32_t> i, std::vector<std::uint32_t> j, std::vector<Vec3> xi,
-              const std::vector<std::int64_t>& ids, std::int64_t builds);
+              std::size_t n_particles, std::int64_t builds);
+  // The store was permuted (new index k holds old particle order[k]): follow it, so that the
+  // next build() still knows which particles each spring belongs to.
+  void remap(const std::vector<std::uint32_t>& order);
 
  private:
   void build_incidence(std::size_t n_particles);
-  void record_ids(const std::vector<std::int64_t>& ids);
 
   CellList cells_;
   std::vector<std::uint32_t> i_, j_;
-  std::vector<std::int64_t> id_i_, id_j_;  // the pair's particle ids (history survives sorting)
   std::vector<Vec3> history_;
   std::vector<std::uint32_t> incident_start_, incident_;
   std::vector<std::uint32_t> count_;

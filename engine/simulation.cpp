@@ -72,6 +72,23 @@ void Simulation::validate(const Parameters& p) {
         "system.n = {} is too small: the box side {:.3g} must exceed twice the interaction "
         "range {:.3g}",
         p.system.n, L, reach));
+  // One step must move no sphere by half a radius, whether sheared (speed rate * L at the
+  // top of the box) or active (terminal speed F_a / 6 pi eta a), and the run must end: absurd
+  // values used to overflow positions (UB in the cell list) or the step count (docs/
+  // reliability.md).
+  const double dt = p.run.dt > 0.0 ? p.run.dt : default_time_step(p);
+  const double a_min = std::min(p.system.radius_small, p.system.radius_large);
+  const double active_speed =
+      p.active.fraction > 0.0 ? p.active.force / (6.0 * M_PI * p.fluid.viscosity * a_min) : 0.0;
+  if (!(std::max(p.shear.rate * L, active_speed) * dt < 0.5 * a_min))
+    throw InputError(fmt::format(
+        "shear.rate = {} or active.force = {} moves a sphere by more than half a radius per "
+        "step (dt = {:.3g})",
+        p.shear.rate, p.active.force, dt));
+  const double steps = p.shear.strain / (p.shear.rate > 0.0 ? p.shear.rate * dt : dt);
+  if (!(steps <= 1e12))
+    throw InputError(
+        fmt::format("shear.strain = {} takes {:.3g} steps (at most 1e12)", p.shear.strain, steps));
 }
 
 Simulation::Simulation(const Parameters& p) : params_(p) {
@@ -138,6 +155,7 @@ void Simulation::spatial_sort() {
   cells.build(particles_.position, box_, cutoff_.list_distance(max_radius_, max_radius_));
   const auto& order = cells.sorted();
   particles_.permute(order);
+  pairs_.remap(order);
 }
 
 void Simulation::rebuild_neighbors() {

@@ -9,14 +9,21 @@ void VelocityCorrelation::add_sample(const std::vector<Vec3>& position, const st
   const std::size_t n = position.size();
   const int nb = bins();
   const double inv_dr = nb / r_max_;
+  // Fluctuations about the box mean: a uniform drift (e.g. the net active force of a finite
+  // active set) would otherwise add a constant to c(r) at every distance.
+  Vec3 mean{};
+  for (const auto& u : v) mean += u;
+  mean *= 1.0 / static_cast<double>(n);
+  std::vector<Vec3> du(n);
+  for (std::size_t i = 0; i < n; ++i) du[i] = v[i] - mean;
   // Serial O(N^2): runs at the analysis cadence only.
   for (std::size_t i = 0; i < n; ++i) {
-    msq_ += norm2(v[i]) / static_cast<double>(n);
+    msq_ += norm2(du[i]) / static_cast<double>(n);
     for (std::size_t j = i + 1; j < n; ++j) {
       const double r = norm(box.minimum_image(position[i], position[j]).r);
       if (r >= r_max_) continue;
       const int b = static_cast<int>(r * inv_dr);
-      sum_[b] += 2.0 * dot(v[i], v[j]);
+      sum_[b] += 2.0 * dot(du[i], du[j]);
       count_[b] += 2.0;
     }
   }

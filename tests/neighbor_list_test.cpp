@@ -98,6 +98,7 @@ TEST(NeighborList, ContactHistorySurvivesRebuildsAndReordering) {
   const bool first_is_zero = store.id[list.first()[0]] == 0;
   // Reverse the particle order: the pair is found as (1, 0) now; the spring flips sign with it.
   store.permute({2, 1, 0});
+  list.remap({2, 1, 0});
   list.build(store, box, c, 1.0);
   ASSERT_EQ(list.size(), 1u);
   const bool now_first_is_zero = store.id[list.first()[0]] == 0;

@@ -4,10 +4,12 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
 #include "engine/errors.hpp"
+#include "engine/packing.hpp"
 #include "io/config.hpp"
 
 namespace densa::io {
@@ -89,6 +91,50 @@ class Reader {
   std::string file_;
   std::size_t at_ = 0;
 };
+
+// A checkpoint whose checksum matches can still hold a state the engine cannot step from
+// (written by a broken build, or crafted): the engine assumes what is checked here.
+void check_restored_state(const Reader& r, const engine::Parameters& prm,
+                          const engine::ParticleStore& p, double length, double dt) {
+  try {
+    engine::Simulation::validate(prm);
+  } catch (const InputError& e) {
+    r.corrupt(fmt::format("embedded config: {}", e.what()));
+  }
+  const double expected = engine::box_length_for(prm.system);
+  if (!(std::abs(length - expected) <= 1e-9 * expected)) r.corrupt("box length does not match");
+  if (!std::isfinite(dt)) r.corrupt("time step out of range");
+  const std::size_t n = p.size();
+  std::vector<bool> seen(n, false);
+  auto finite = [](const engine::Vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const engine::Vec3& x = p.position[i];
+    if (!(x.x >= 0.0 && x.x < length && x.y >= 0.0 && x.y < length && x.z >= 0.0 &&
+          x.z < length))
+      r.corrupt(fmt::format("particle {} is outside the box", i));
+    if (!finite(p.velocity[i]) || !finite(p.omega[i]) || !finite(p.force[i]) ||
+        !finite(p.torque[i]) || !finite(p.displacement[i]) || !finite(p.external_force[i]))
+      r.corrupt(fmt::format("particle {} has a non-finite velocity, force or displacement", i));
+    if (p.radius[i] != prm.system.radius_small && p.radius[i] != prm.system.radius_large)
+      r.corrupt(fmt::format("particle {} has a radius the config does not have", i));
+    if (!(p.mass[i] > 0.0 && std::isfinite(p.mass[i]) && p.inertia[i] > 0.0 &&
+          std::isfinite(p.inertia[i])))
+      r.corrupt(fmt::format("particle {} has a non-positive mass or inertia", i));
+    // The next step must not carry it across more than half the box.
+    const double reach =
+        dt * (norm(p.velocity[i]) +
+              dt * (norm(p.force[i]) + norm(p.external_force[i])) / p.mass[i]);
+    if (!(reach < 0.5 * length)) r.corrupt(fmt::format("particle {} moves too fast", i));
+    const std::int64_t id = p.id[i];
+    if (id < 0 || static_cast<std::uint64_t>(id) >= n || seen[static_cast<std::size_t>(id)])
+      r.corrupt("particle ids are not a permutation of 0..n-1");
+    seen[static_cast<std::size_t>(id)] = true;
+    if ((p.type[i] != 0 && p.type[i] != 1) || p.active[i] > 1)
+      r.corrupt(fmt::format("particle {} has an unknown type or activity flag", i));
+  }
+}
 
 }  // namespace
 
@@ -224,13 +270,15 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   if (pj.size() != pi.size() || xi.size() != pi.size())
     r.corrupt("pair arrays of different lengths");
   for (std::size_t k = 0; k < pi.size(); ++k)
-    if (pi[k] >= n || pj[k] >= n) r.corrupt("pair index out of range");
+    if (pi[k] >= n || pj[k] >= n || !std::isfinite(norm2(xi[k])))
+      r.corrupt("pair index or contact history out of range");
   out.state.vtk_frames = r.get<std::int64_t>();
   out.state.render_frames = r.get<std::int64_t>();
   const double r_max = r.get<double>();
   auto sums = r.get_vector<double>(1 << 20);
   auto counts = r.get_vector<double>(1 << 20);
-  if (sums.size() != counts.size() || !(r_max > 0.0)) r.corrupt("correlation arrays");
+  if (sums.size() != counts.size() || sums.empty() || !(r_max > 0.0) || !std::isfinite(r_max))
+    r.corrupt("correlation arrays");
   out.state.correlation = engine::VelocityCorrelation(r_max, static_cast<int>(sums.size()));
   out.state.correlation.sums() = std::move(sums);
   out.state.correlation.counts() = std::move(counts);
@@ -238,13 +286,16 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   out.state.correlation.mean_square_sum() = r.get<double>();
   if (!r.done()) r.corrupt("trailing bytes");
   if (!(length > 0.0) || !(dt > 0.0) || step < 0) r.corrupt("clock or box out of range");
+  if (!std::isfinite(time) || !(build_time >= 0.0 && build_time <= time) ||
+      out.state.correlation.sample_count() < 0)
+    r.corrupt("clock or box out of range");
+  check_restored_state(r, out.params, p, length, dt);
 
   engine::Parameters prm = out.params;
   prm.run.dt = dt;
   prm.run.force = true;  // the time step was accepted when the run started
   out.sim = std::make_unique<engine::Simulation>(prm, std::move(p), length);
-  out.sim->pairs().assign(std::move(pi), std::move(pj), std::move(xi), out.sim->particles().id,
-                          builds);
+  out.sim->pairs().assign(std::move(pi), std::move(pj), std::move(xi), n, builds);
   out.sim->set_clock(time, step);
   out.sim->set_build_time(build_time);
   return out;

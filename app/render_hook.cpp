@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "app/analyze_command.hpp"
 #include "app/bench_command.hpp"
 
 #include "render/offscreen_renderer.hpp"
@@ -26,6 +27,7 @@ RenderHook render_hook() {
 void register_extra_commands(CLI::App& app, int& exit_code) {
   render::register_render_command(app, exit_code);
   register_bench_command(app, exit_code);
+  register_analyze_command(app, exit_code);
 }
 
 }  // namespace densa::app

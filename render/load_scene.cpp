@@ -26,62 +26,15 @@
 
 #include "engine/errors.hpp"
 #include "io/pvd_collection.hpp"
+#include "io/vtu_reader.hpp"
 
 namespace fs = std::filesystem;
 
 namespace densa::render {
 namespace {
 
-// Collects VTK error events so a bad file becomes one InputError instead of stderr noise.
-class ErrorCapture : public vtkCommand {
- public:
-  static ErrorCapture* New() { return new ErrorCapture; }
-  void Execute(vtkObject*, unsigned long, void* call_data) override {
-    if (message.empty() && call_data) message = static_cast<const char*>(call_data);
-    failed = true;
-  }
-  bool failed = false;
-  std::string message;
-};
-
-void require_readable(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec))
-    throw InputError("cannot read " + file.string() + ": no such file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError("cannot read " + file.string());
-  // VTK's XML parser would report garbage on stderr before we could; catch the obvious case.
-  char head[64] = {};
-  in.read(head, sizeof head - 1);
-  if (std::string(head).find('<') == std::string::npos) {
-    throw InputError("cannot read " + file.string() + ": not a VTK XML file");
-  }
-}
-
-vtkSmartPointer<vtkUnstructuredGrid> read_vtu(const fs::path& file) {
-  require_readable(file);
-  vtkNew<vtkXMLUnstructuredGridReader> reader;
-  vtkNew<ErrorCapture> errors;
-  reader->AddObserver(vtkCommand::ErrorEvent, errors);
-  reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
-  reader->SetFileName(file.c_str());
-  reader->Update();
-  vtkUnstructuredGrid* grid = reader->GetOutput();
-  if (errors->failed || !grid) {
-    std::string why = errors->message;
-    while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
-    throw InputError("cannot read " + file.string() + " as a VTK unstructured grid" +
-                     (why.empty() ? std::string() : ": " + why));
-  }
-  return vtkSmartPointer<vtkUnstructuredGrid>(grid);
-}
-
-std::optional<double> field_value(vtkUnstructuredGrid& grid, const char* name) {
-  vtkFieldData* fd = grid.GetFieldData();
-  vtkDataArray* a = fd ? fd->GetArray(name) : nullptr;
-  if (!a || a->GetNumberOfTuples() < 1) return std::nullopt;
-  return a->GetComponent(0, 0);
-}
+using io::field_value;
+using io::read_vtu;
 
 // contacts_000003.vtu -> <kind>_000003.vtu next to it; nothing for other names.
 std::optional<fs::path> sibling(const fs::path& contacts_vtu, const std::string& kind) {

@@ -1,0 +1,91 @@
+#include "app/analyze_command.hpp"
+
+#include <fmt/format.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+
+#include <filesystem>
+#include <iostream>
+#include <limits>
+
+#include "engine/errors.hpp"
+#include "engine/velocity_correlation.hpp"
+#include "io/pvd_collection.hpp"
+#include "io/summary.hpp"
+#include "io/vtu_reader.hpp"
+
+namespace densa::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct AnalyzeArgs {
+  std::string dir;
+  double from = -1.0;  // < 0: half of the last frame's strain
+  double to = std::numeric_limits<double>::infinity();
+  int bins = 40;
+  double r_min = 2.0;
+  std::string out;
+};
+
+int run_analyze(const AnalyzeArgs& a) {
+  const fs::path dir = a.dir;
+  const auto pvd = io::PvdCollection::load(dir / "particles.pvd");
+  if (pvd.entries().empty())
+    throw InputError(fmt::format("no particle frames in '{}'", (dir / "particles.pvd").string()));
+  const double last = pvd.entries().back().timestep;
+  const double from = a.from >= 0.0 ? a.from : 0.5 * last;
+  engine::VelocityCorrelation corr;
+  int frames = 0;
+  for (const auto& e : pvd.entries()) {
+    if (e.timestep < from - 1e-12 || e.timestep > a.to + 1e-12) continue;
+    const fs::path file = dir / e.file;
+    auto grid = io::read_vtu(file);
+    const double L = io::field_value(*grid, "BoxLength").value_or(0.0);
+    vtkDataArray* v = grid->GetPointData()->GetArray("nonaffine_velocity");
+    if (!(L > 0.0) || !v || v->GetNumberOfComponents() != 3 || !grid->GetPoints() ||
+        v->GetNumberOfTuples() != grid->GetNumberOfPoints())
+      throw InputError(
+          fmt::format("'{}' lacks BoxLength or a nonaffine_velocity per point", file.string()));
+    engine::LeesEdwardsBox box(L, 0.0);
+    box.set_strain(io::field_value(*grid, "Strain").value_or(e.timestep));
+    const auto n = static_cast<std::size_t>(grid->GetNumberOfPoints());
+    std::vector<engine::Vec3> pos(n), vel(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      double x[3], u[3];
+      grid->GetPoints()->GetPoint(static_cast<vtkIdType>(i), x);
+      v->GetTuple(static_cast<vtkIdType>(i), u);
+      pos[i] = {x[0], x[1], x[2]};
+      vel[i] = {u[0], u[1], u[2]};
+    }
+    if (frames == 0) corr = engine::VelocityCorrelation(0.5 * L, a.bins);
+    corr.add_sample(pos, vel, box);
+    ++frames;
+  }
+  if (frames == 0)
+    throw InputError(fmt::format("no particle frame in the strain window [{}, {}]", from, a.to));
+  const fs::path out = a.out.empty() ? dir / "velocity_correlation_frames.csv" : fs::path(a.out);
+  io::write_velocity_correlation(out, corr);
+  std::cout << fmt::format("{} frames in strain [{:.4g}, {:.4g}]: xi = {:.4g} (fit from r = {})\n",
+                           frames, from, std::min(a.to, last), corr.fit_length(a.r_min), a.r_min);
+  std::cout << fmt::format("c(r) written to {}\n", out.string());
+  return 0;
+}
+
+}  // namespace
+
+void register_analyze_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<AnalyzeArgs>();
+  auto* cmd = app.add_subcommand("analyze", "recompute c(r) and xi from a run's particle frames");
+  cmd->add_option("dir", args->dir, "run directory (with particles.pvd)")->required();
+  cmd->add_option("--from", args->from, "first strain (default: half of the last frame's)");
+  cmd->add_option("--to", args->to, "last strain");
+  cmd->add_option("--bins", args->bins, "bins of c(r) up to L/2")->check(CLI::Range(1, 100000));
+  cmd->add_option("--rmin", args->r_min, "start of the exponential fit (default 2 = 2 a_s)");
+  cmd->add_option("--out", args->out, "CSV file (default DIR/velocity_correlation_frames.csv)");
+  cmd->callback([args, &exit_code]() { exit_code = run_analyze(*args); });
+}
+
+}  // namespace densa::app

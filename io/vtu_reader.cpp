@@ -1,0 +1,73 @@
+#include "io/vtu_reader.hpp"
+
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkExecutive.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <fstream>
+#include <string>
+
+#include "engine/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace densa::io {
+namespace {
+
+// Collects VTK error events so a bad file becomes one InputError instead of stderr noise.
+class ErrorCapture : public vtkCommand {
+ public:
+  static ErrorCapture* New() { return new ErrorCapture; }
+  void Execute(vtkObject*, unsigned long, void* call_data) override {
+    if (message.empty() && call_data) message = static_cast<const char*>(call_data);
+    failed = true;
+  }
+  bool failed = false;
+  std::string message;
+};
+
+void require_readable(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    throw InputError("cannot read " + file.string() + ": no such file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError("cannot read " + file.string());
+  // VTK's XML parser would report garbage on stderr before we could; catch the obvious case.
+  char head[64] = {};
+  in.read(head, sizeof head - 1);
+  if (std::string(head).find('<') == std::string::npos) {
+    throw InputError("cannot read " + file.string() + ": not a VTK XML file");
+  }
+}
+
+}  // namespace
+
+vtkSmartPointer<vtkUnstructuredGrid> read_vtu(const fs::path& file) {
+  require_readable(file);
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  vtkNew<ErrorCapture> errors;
+  reader->AddObserver(vtkCommand::ErrorEvent, errors);
+  reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
+  reader->SetFileName(file.c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  if (errors->failed || !grid) {
+    std::string why = errors->message;
+    while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+    throw InputError("cannot read " + file.string() + " as a VTK unstructured grid" +
+                     (why.empty() ? std::string() : ": " + why));
+  }
+  return vtkSmartPointer<vtkUnstructuredGrid>(grid);
+}
+
+std::optional<double> field_value(vtkUnstructuredGrid& grid, const char* name) {
+  vtkFieldData* fd = grid.GetFieldData();
+  vtkDataArray* a = fd ? fd->GetArray(name) : nullptr;
+  if (!a || a->GetNumberOfTuples() < 1) return std::nullopt;
+  return a->GetComponent(0, 0);
+}
+
+}  // namespace densa::io

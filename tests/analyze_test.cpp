@@ -1,0 +1,47 @@
+// `densa analyze` recomputes c(r) from the particle frames: with frames at the run's own
+// sampling strains it must reproduce the run's velocity_correlation.csv exactly.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace densa {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int densa(const std::string& args) {
+  const int status =
+      std::system((std::string(DENSA_BINARY) + " " + args + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(Analyze, ReproducesTheRunsVelocityCorrelationFromItsFrames) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "densa_analyze";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "c.toml") << "[system]\nn = 200\nphi = 0.5\n[shear]\nstrain = 0.004\n"
+                                   "[output]\nthermo_every = 0.001\nvtk_every = 0.001\n"
+                                   "[analysis]\nsteady_start = 0.002\ncorrelation_every = 0.001\n";
+  ASSERT_EQ(densa("run " + (dir / "c.toml").string() + " --out " + (dir / "run").string()), 0);
+  ASSERT_EQ(densa("analyze " + (dir / "run").string() + " --from 0.002 --out " +
+                  (dir / "again.csv").string()),
+            0);
+  const std::string original = read(dir / "run" / "velocity_correlation.csv");
+  ASSERT_FALSE(original.empty());
+  EXPECT_EQ(original, read(dir / "again.csv"));
+  EXPECT_EQ(densa("analyze " + (dir / "nothing").string()), 2);
+}
+
+}  // namespace
+}  // namespace densa

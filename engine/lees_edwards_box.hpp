@@ -17,7 +17,8 @@ struct PairImage {
 class LeesEdwardsBox {
  public:
   LeesEdwardsBox() = default;
-  LeesEdwardsBox(double length, double shear_rate) : length_(length), shear_rate_(shear_rate) {}
+  LeesEdwardsBox(double length, double shear_rate)
+      : length_(length), inv_length_(1.0 / length), shear_rate_(shear_rate) {}
 
   double length() const { return length_; }
   double volume() const { return length_ * length_ * length_; }
@@ -33,11 +34,11 @@ class LeesEdwardsBox {
   PairImage minimum_image(const Vec3& ri, const Vec3& rj) const {
     PairImage p;
     Vec3 d = ri - rj;
-    const double ny = std::nearbyint(d.y / length_);
+    const double ny = std::nearbyint(d.y * inv_length_);
     d.y -= ny * length_;
     d.x -= ny * offset_;
-    d.x -= std::nearbyint(d.x / length_) * length_;
-    d.z -= std::nearbyint(d.z / length_) * length_;
+    d.x -= std::nearbyint(d.x * inv_length_) * length_;
+    d.z -= std::nearbyint(d.z * inv_length_) * length_;
     p.r = d;
     p.y_image = static_cast<int>(ny);
     return p;
@@ -72,6 +73,7 @@ class LeesEdwardsBox {
 
  private:
   double length_ = 1.0;
+  double inv_length_ = 1.0;
   double shear_rate_ = 0.0;
   double offset_ = 0.0;
 };

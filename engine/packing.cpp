@@ -6,6 +6,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/pair_list.hpp"
+#include "engine/parallel.hpp"
 
 namespace densa::engine {
 
@@ -32,21 +33,43 @@ struct OverlapRelaxer {
   double max_radius = 0.0;
   int iterations = 0;
 
+  std::vector<Vec3> pair_force;  // on the first particle of each pair
+
+  // Pair pass in parallel over pairs, then each particle sums its own pairs in pair order:
+  // the same result for any thread count.
   double forces() {
     const auto& a = list.first();
     const auto& b = list.second();
-    std::fill(f.begin(), f.end(), Vec3{});
+    const std::size_t np = list.size(), n = p.size();
+    pair_force.resize(np);
     double worst = 0.0;
-    for (std::size_t k = 0; k < list.size(); ++k) {
+#pragma omp parallel for schedule(static) reduction(max : worst) if (np >= kParallelThreshold)
+    for (std::size_t k = 0; k < np; ++k) {
       const std::uint32_t i = a[k], j = b[k];
       const Vec3 r = box.minimum_image(p.position[i], p.position[j]).r;
       const double d = norm(r);
       const double delta = p.radius[i] + p.radius[j] - d;
-      if (delta <= 0.0 || d == 0.0) continue;
-      const Vec3 fk = (delta / d) * r;
-      f[i] += fk;
-      f[j] -= fk;
+      if (delta <= 0.0 || d == 0.0) {
+        pair_force[k] = Vec3{};
+        continue;
+      }
+      pair_force[k] = (delta / d) * r;
       worst = std::max(worst, delta / std::min(p.radius[i], p.radius[j]));
+    }
+    const auto& start = list.incident_start();
+    const auto& incident = list.incident();
+#pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 fi{};
+      for (std::uint32_t e = start[i]; e < start[i + 1]; ++e) {
+        const std::uint32_t entry = incident[e];
+        if (entry & 1U) {
+          fi -= pair_force[entry >> 1];
+        } else {
+          fi += pair_force[entry >> 1];
+        }
+      }
+      f[i] = fi;
     }
     return worst;
   }
@@ -93,6 +116,7 @@ struct OverlapRelaxer {
         alpha = 0.1;
         std::fill(v.begin(), v.end(), Vec3{});
       }
+#pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
       for (std::size_t i = 0; i < n; ++i) {
         v[i] += dt * f[i];
         Vec3 step = dt * v[i];

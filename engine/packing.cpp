@@ -164,7 +164,7 @@ PackingResult make_packing(const SystemParams& s, ParticleStore& store, double t
     store.active[i] = 0;
   }
 
-  OverlapRelaxer relaxer{store, box, {}, {}, {}, {}, 0.0, 0};
+  OverlapRelaxer relaxer{store, box, {}, {}, {}, {}, 0.0, 0, {}};
   const double a_max = std::max(s.radius_small, s.radius_large);
   relaxer.cutoff = PairCutoff{0.0, 0.3 * std::min(s.radius_small, s.radius_large)};
   // Grow the volume fraction linearly from phi0 to phi in stages.

@@ -235,6 +235,27 @@ void apply_table(Parameters& p, const toml::table& root, const std::string& orig
   }
 }
 
+// Well-formed UTF-8 (no overlong forms, surrogates or code points above U+10FFFF).
+bool is_utf8(const std::string& s) {
+  for (std::size_t k = 0; k < s.size();) {
+    const auto c = static_cast<unsigned char>(s[k]);
+    std::size_t len = 0;
+    if (c < 0x80) len = 1;
+    else if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c >= 0xE0 && c <= 0xEF) len = 3;
+    else if (c >= 0xF0 && c <= 0xF4) len = 4;
+    if (len == 0 || len > s.size() - k) return false;
+    for (std::size_t m = 1; m < len; ++m)
+      if ((static_cast<unsigned char>(s[k + m]) & 0xC0) != 0x80) return false;
+    const auto d = len > 1 ? static_cast<unsigned char>(s[k + 1]) : 0;
+    if ((c == 0xE0 && d < 0xA0) || (c == 0xED && d >= 0xA0) || (c == 0xF0 && d < 0x90) ||
+        (c == 0xF4 && d >= 0x90))
+      return false;
+    k += len;
+  }
+  return true;
+}
+
 }  // namespace
 
 void apply_override(Parameters& p, const std::string& assignment) {
@@ -251,7 +272,11 @@ void apply_override(Parameters& p, const std::string& assignment) {
   try {
     t = toml::parse("v = " + value);
   } catch (const toml::parse_error&) {
-    // A bare word (e.g. --set active.phase=synchronous) is a string.
+    // A bare word (e.g. --set active.phase=synchronous) is a string; like one in a file it
+    // must be UTF-8 (the config is written back as TOML and JSON).
+    if (!is_utf8(value))
+      throw InputError(
+          fmt::format("--set {}.{}: the value is not valid UTF-8 text", section, name));
     t = toml::table{{"v", value}};
   }
   assign(p, *k, *t.get("v"), fmt::format("--set {}.{}", section, name));
@@ -324,6 +349,10 @@ std::string config_to_toml(const Parameters& p) {
       } else if (v.is_number_float()) {
         s = fmt::format("{:.17g}", v.get<double>());
         if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+      } else if (v.is_string()) {
+        std::ostringstream quoted;  // TOML's escapes, not JSON's (which leave DEL raw)
+        quoted << toml::value<std::string>(v.get<std::string>());
+        s = quoted.str();
       } else {
         s = v.dump();
       }

@@ -8,9 +8,11 @@
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "engine/errors.hpp"
+#include "io/vtu_screen.hpp"
 
 namespace fs = std::filesystem;
 
@@ -41,6 +43,12 @@ void require_readable(const fs::path& file) {
   if (std::string(head).find('<') == std::string::npos) {
     throw InputError("cannot read " + file.string() + ": not a VTK XML file");
   }
+  // VTK 9.1 trusts the declared array types and sizes (a damaged file can make it crash or
+  // allocate terabytes; io/vtu_screen.hpp): screen the whole file first.
+  in.clear();
+  in.seekg(0);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  screen_vtu(text, file.string());
 }
 
 }  // namespace

@@ -1,0 +1,142 @@
+#include "io/vtu_screen.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "engine/errors.hpp"
+
+namespace densa::io {
+
+namespace {
+
+// The types vtkXMLDataElement accepts (VTK 9.1's own list in its error message).
+constexpr std::array<std::string_view, 12> kTypes = {
+    "Int8",  "Int16",  "Int32",  "Int64",   "UInt8",   "UInt16",
+    "UInt32", "UInt64", "Float32", "Float64", "String", "Bit"};
+constexpr double kMaxCount = 268435456.0;  // 2^28 points, cells, tuples or components
+constexpr std::uint64_t kMaxBlock = 1ULL << 30;
+
+struct Attribute {
+  std::size_t element;  // position of the element's '<'
+  std::string_view tag, name, value;
+};
+
+// The name="value" attributes of the XML part (before <AppendedData>), in order, with the name
+// of the element they belong to.
+std::vector<Attribute> attributes(std::string_view xml) {
+  std::vector<Attribute> out;
+  for (std::size_t at = 0; (at = xml.find('=', at)) != std::string_view::npos; ++at) {
+    std::size_t end = at;
+    while (end > 0 && (xml[end - 1] == ' ' || xml[end - 1] == '\t')) --end;
+    std::size_t begin = end;
+    while (begin > 0 && xml[begin - 1] != ' ' && xml[begin - 1] != '\t' &&
+           xml[begin - 1] != '\n' && xml[begin - 1] != '\r' && xml[begin - 1] != '<')
+      --begin;
+    std::size_t q = at + 1;
+    while (q < xml.size() && (xml[q] == ' ' || xml[q] == '\t')) ++q;
+    if (q >= xml.size() || (xml[q] != '"' && xml[q] != '\'')) continue;
+    const std::size_t close = xml.find(xml[q], q + 1);
+    if (close == std::string_view::npos) break;
+    const std::size_t open = xml.rfind('<', begin);
+    std::string_view tag;
+    if (open != std::string_view::npos) {
+      tag = xml.substr(open + 1);
+      tag = tag.substr(0, tag.find_first_of(" \t\r\n/>"));
+    }
+    out.push_back({open, tag, xml.substr(begin, end - begin), xml.substr(q + 1, close - q - 1)});
+    at = close;
+  }
+  return out;
+}
+
+double number(std::string_view v) {
+  const std::string s(v.substr(0, 64));
+  char* end = nullptr;
+  const double x = std::strtod(s.c_str(), &end);
+  return end == s.c_str() ? 0.0 : x;
+}
+
+}  // namespace
+
+void screen_vtu(std::string_view file, const std::string& source) {
+  auto refuse = [&](const std::string& why) {
+    throw InputError(fmt::format("cannot read {}: {}", source, why));
+  };
+  const std::size_t appended = file.find("<AppendedData");
+  const std::string_view xml = file.substr(0, appended);
+  const auto attrs = attributes(xml);
+  std::vector<double> offsets;
+  bool wide = false, compressed = false;
+  std::vector<std::size_t> typed;  // arrays with a type attribute
+  for (const auto& [element, tag, name, value] : attrs) {
+    if ((tag == "DataArray" || tag == "Array") && name == "type") {
+      if (std::find(kTypes.begin(), kTypes.end(), value) == kTypes.end())
+        refuse(fmt::format("unknown array type \"{}\"", value));
+      typed.push_back(element);
+    }
+    if (name.substr(0, 8) == "NumberOf" && !(std::abs(number(value)) <= kMaxCount))
+      refuse(fmt::format("{}=\"{}\" is out of range", name, value));
+    if (name == "offset") offsets.push_back(number(value));
+    if (name == "header_type") wide = value == "UInt64";
+    if (name == "compressor") compressed = !value.empty();
+  }
+  for (std::string_view tag : {"<DataArray", "<Array"}) {
+    for (std::size_t at = 0; (at = xml.find(tag, at)) != std::string_view::npos; ++at) {
+      const std::size_t after = at + tag.size();
+      if (after < xml.size() && xml[after] != ' ' && xml[after] != '\t' && xml[after] != '\n' &&
+          xml[after] != '\r' && xml[after] != '>' && xml[after] != '/')
+        continue;  // another element whose name starts the same
+      if (std::find(typed.begin(), typed.end(), at) == typed.end())
+        refuse("an array has no type");
+    }
+  }
+  if (appended == std::string_view::npos) return;
+  const std::size_t underscore = file.find('_', appended);
+  if (underscore == std::string_view::npos) return;
+  // Only raw appended data is screened (densa and ParaView write raw); base64 is decoded by VTK.
+  const std::string_view tag = file.substr(appended, underscore - appended);
+  if (tag.find("encoding=\"raw\"") == std::string_view::npos &&
+      tag.find("encoding='raw'") == std::string_view::npos)
+    return;
+  const std::size_t data = underscore + 1;
+  const std::uint64_t bytes = file.size() - data;
+  const std::size_t word = wide ? 8 : 4;
+  auto read_word = [&](std::uint64_t at, std::uint64_t& v) {
+    if (at > bytes || word > bytes - at) return false;
+    v = 0;
+    std::memcpy(&v, file.data() + data + at, word);
+    return true;
+  };
+  for (double offset : offsets) {
+    if (!(offset >= 0.0 && offset < static_cast<double>(bytes))) continue;  // VTK refuses
+    const auto at = static_cast<std::uint64_t>(offset);
+    std::uint64_t first = 0;
+    if (!read_word(at, first)) continue;
+    if (!compressed) {
+      if (first > bytes) refuse("an appended array is larger than the file");
+      continue;
+    }
+    // [blocks, block size, last block size, compressed size of each block]
+    std::uint64_t block = 0, last = 0;
+    if (first > bytes || !read_word(at + word, block) || !read_word(at + 2 * word, last)) {
+      refuse("an appended array header is truncated or declares too many blocks");
+    }
+    if (block > kMaxBlock || last > kMaxBlock)
+      refuse("an appended array declares a block larger than 1 GiB");
+    if (first > 0 && block == 0) refuse("an appended array declares blocks of 0 bytes");
+    for (std::uint64_t b = 0; b < first; ++b) {
+      std::uint64_t size = 0;
+      if (!read_word(at + (3 + b) * word, size) || size > bytes)
+        refuse("an appended array declares a compressed block larger than the file");
+    }
+  }
+}
+
+}  // namespace densa::io

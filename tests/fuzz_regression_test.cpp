@@ -1,0 +1,207 @@
+// Every input the fuzzers (fuzz/, docs/reliability.md) found to crash, hit undefined behaviour
+// or let the wrong exception escape, reduced to what it shows. The raw inputs also stay in the
+// seed corpora (fuzz/corpus/<target>/crash-*), which CI replays on every run.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "engine/errors.hpp"
+#include "engine/simulation.hpp"
+#include "io/checkpoint.hpp"
+#include "io/config.hpp"
+#include "io/vtu_screen.hpp"
+#include "render/load_scene.hpp"
+
+namespace densa {
+namespace {
+
+namespace fs = std::filesystem;
+
+// --- config (fuzz/config_fuzzer.cpp) -----------------------------------------------------------
+
+// config crash-e9f16f04: `--set output.dir=<bytes 0xFF...>` was accepted as a bare word; the
+// first config_to_toml (config.toml, every checkpoint) then threw nlohmann's type_error 316
+// instead of an InputError, and a checkpoint could never have been written.
+TEST(FuzzRegression, BareWordOverrideThatIsNotUtf8IsAnInputError) {
+  EXPECT_THROW(io::parse_config("", "t", {"output.dir=\xff\xff\xff"}), InputError);
+  EXPECT_THROW(io::parse_config("", "t", {"output.dir=runs/\xc3"}), InputError);
+  EXPECT_THROW(io::parse_config("", "t", {"output.dir=\xc0\x80"}), InputError);      // overlong
+  EXPECT_THROW(io::parse_config("", "t", {"output.dir=\xed\xa0\x80"}), InputError);  // surrogate
+  // Valid UTF-8 bare words are still strings.
+  EXPECT_EQ(io::parse_config("", "t", {"output.dir=runs/\xc3\xa9t\xc3\xa9 1"}).output.dir,
+            "runs/\xc3\xa9t\xc3\xa9 1");
+}
+
+// Found with the one above: config_to_toml quoted strings the JSON way, which leaves DEL (and
+// other characters TOML requires escaped) raw, so such an output.dir made every checkpoint's
+// embedded config unreadable on resume.
+TEST(FuzzRegression, StringsWithControlCharactersRoundTripThroughConfigToToml) {
+  const auto p =
+      io::parse_config("[output]\ndir = \"a\\u007Fb\\u0001c\\td\\\"e\\\\f\\ng\"\n", "t", {});
+  const auto q = io::parse_config(io::config_to_toml(p), "round trip", {});
+  EXPECT_EQ(q.output.dir, p.output.dir);
+  EXPECT_EQ(io::physics_hash(q), io::physics_hash(p));
+}
+
+// --- checkpoint (fuzz/checkpoint_fuzzer.cpp) ---------------------------------------------------
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void spit(const fs::path& f, const std::string& bytes) {
+  std::ofstream out(f, std::ios::binary | std::ios::trunc);
+  out << bytes;
+}
+
+// The header layout of io/checkpoint.hpp: magic, version, endianness, physics hash, payload
+// size, FNV-1a of the payload, then the payload (config text first).
+constexpr std::size_t kHeader = 40;
+
+void reseal(std::string& file) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (std::size_t k = kHeader; k < file.size(); ++k) {
+    h ^= static_cast<unsigned char>(file[k]);
+    h *= 1099511628211ULL;
+  }
+  std::memcpy(file.data() + 32, &h, 8);
+}
+
+// Byte offset of position[i] in a checkpoint file (config string, 6 scalars, vector size).
+std::size_t position_offset(const std::string& file, std::size_t i) {
+  std::uint64_t len = 0;
+  std::memcpy(&len, file.data() + kHeader, 8);
+  return kHeader + 8 + len + 6 * 8 + 8 + i * sizeof(engine::Vec3);
+}
+
+class CheckpointFuzzRegression : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("densa_fuzz_regression_{}_{}", ::getpid(),
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    engine::Parameters p;
+    p.system.n = 30;
+    p.system.phi = 0.4;
+    p.active.fraction = 0.3;
+    p.active.force = 1.0;
+    engine::Simulation sim(p);
+    sim.run_steps(20);
+    io::RunState state;
+    state.correlation = engine::VelocityCorrelation(0.5 * sim.box().length(), 8);
+    io::write_checkpoint(dir_ / "good.bin", sim, state);
+    good_ = slurp(dir_ / "good.bin");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // read_checkpoint of `bytes` (resealed): must throw InputError mentioning `what`.
+  void expect_refused(std::string bytes, const std::string& what) {
+    reseal(bytes);
+    spit(dir_ / "bad.bin", bytes);
+    try {
+      io::read_checkpoint(dir_ / "bad.bin");
+      ADD_FAILURE() << "accepted a checkpoint with " << what;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  }
+
+  fs::path dir_;
+  std::string good_;
+};
+
+TEST_F(CheckpointFuzzRegression, TheUnmodifiedCheckpointLoadsAndSteps) {
+  auto ck = io::read_checkpoint(dir_ / "good.bin");
+  ck.sim->step();
+  EXPECT_EQ(ck.sim->step_count(), 21);
+}
+
+// checkpoint crash-1a9dfac9: position[7].y = 5.7e154 with a valid checksum. The first step's
+// minimum image converted y/L to int (UBSan: float-cast-overflow in LeesEdwardsBox::
+// minimum_image); a NaN or out-of-box position also indexed past the cell list.
+TEST_F(CheckpointFuzzRegression, PositionOutsideTheBoxIsRefused) {
+  for (double bad : {5.672950723073273e+154, -1e-3, 1e3, std::nan("")}) {
+    std::string file = good_;
+    std::memcpy(file.data() + position_offset(file, 7) + 8, &bad, 8);
+    expect_refused(file, "outside the box");
+  }
+}
+
+// --- .vtu (fuzz/vtu_fuzzer.cpp) ----------------------------------------------------------------
+// All three crashes are in VTK 9.1's vtkXMLUnstructuredGridReader, which trusts the file;
+// io::read_vtu (used by `densa render` and `densa analyze`) runs io::screen_vtu first.
+
+fs::path corpus(const char* name) { return fs::path(DENSA_SOURCE_DIR) / "fuzz/corpus/vtu" / name; }
+
+// vtu crash-32437dd9: a FieldData DataArray of type "Float28": vtkXMLReader::
+// ReadXMLInformation dereferences the null array it could not create (SIGSEGV, also without
+// sanitizers).
+TEST(FuzzRegression, VtuWithAnUnknownArrayTypeIsRefusedBeforeVtkSeesIt) {
+  try {
+    io::screen_vtu(slurp(corpus("crash-32437dd9-unknown-array-type.vtu")), "crash.vtu");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown array type \"Float28\""), std::string::npos)
+        << e.what();
+  }
+}
+
+// vtu crash-ca5acf77: the same null dereference for a DataArray without a type attribute.
+TEST(FuzzRegression, VtuArrayWithoutATypeIsRefusedBeforeVtkSeesIt) {
+  try {
+    io::screen_vtu(slurp(corpus("crash-ca5acf77-array-without-type.vtu")), "crash.vtu");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("an array has no type"), std::string::npos) << e.what();
+  }
+}
+
+// vtu crash-d91e3bf1: an appended zlib header declaring a 270 GB compressed block: VTK
+// allocates it before reading (std::bad_alloc; an out-of-memory abort under ASan).
+TEST(FuzzRegression, VtuDeclaringAHugeBlockIsRefusedBeforeVtkSeesIt) {
+  EXPECT_THROW(io::screen_vtu(slurp(corpus("crash-d91e3bf1-huge-block-size.vtu")), "crash.vtu"),
+               InputError);
+}
+
+// vtu crash-efd2e0e7: no header_type attribute, so VTK reads UInt32 headers from UInt64 data
+// and sees a block size of 0: integer division by zero in vtkXMLDataParser::
+// ReadCompressedData (SIGFPE, also without sanitizers).
+TEST(FuzzRegression, VtuDeclaringZeroByteBlocksIsRefusedBeforeVtkSeesIt) {
+  try {
+    io::screen_vtu(slurp(corpus("crash-efd2e0e7-zero-block-size.vtu")), "crash.vtu");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("blocks of 0 bytes"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FuzzRegression, VtuScreenAcceptsWhatDensaWrites) {
+  for (const char* f : {"contacts_zlib.vtu", "particles_zlib.vtu", "box_zlib.vtu",
+                        "contacts_ascii.vtu"})
+    EXPECT_NO_THROW(io::screen_vtu(slurp(corpus(f)), f)) << f;
+}
+
+// The whole path of `densa render`: load_scene -> io::read_vtu, which screens first.
+TEST(FuzzRegression, RenderRefusesTheVtuCrashInputs) {
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("densa_vtu_regression_{}", ::getpid());
+  fs::create_directories(dir);
+  for (const char* f :
+       {"crash-32437dd9-unknown-array-type.vtu", "crash-d91e3bf1-huge-block-size.vtu",
+        "crash-efd2e0e7-zero-block-size.vtu", "crash-ca5acf77-array-without-type.vtu"}) {
+    fs::copy_file(corpus(f), dir / "contacts_000000.vtu", fs::copy_options::overwrite_existing);
+    EXPECT_THROW(render::load_scene(dir / "contacts_000000.vtu"), InputError) << f;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace densa

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Every performance figure of docs/performance.md, from a build in ./build:
+#   bash bench/run_all.sh [OUTDIR]
+# 1. the issue's two cases (N = 1000, phi = 0.56, dt = 2e-3) with 1 and 2 threads;
+# 2. the full model from N = 1e3 to 1e6 (cost per particle-step, 2-thread speed-up, peak RSS);
+# 3. the Google Benchmark kernels (cell list, rebuild, step, stress, thermo, VTK write, render).
+# Run it on an otherwise idle machine; it takes about 20 minutes (the N = 1e6 packing alone
+# takes several).
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+densa=${DENSA:-$here/build/densa}
+micro=${MICROBENCH:-$here/build/bench/densa_microbench}
+out=${1:-bench-results}
+mkdir -p "$out"
+echo "== machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2)"
+echo "== 1. the paper's system, contact+drag and full model"
+"$densa" bench contact full --threads 1 2 --steps 3000 --json "$out/cases.json"
+echo "== 2. size scaling of the full model"
+for n in 1000 10000 100000 1000000; do
+  steps=$((3000000 / n)); ((steps < 20)) && steps=20
+  /usr/bin/time -f "   peak RSS %M KiB" "$densa" bench full --set system.n=$n --threads 1 2 \
+    --steps "$steps" --warmup 5 --json "$out/full_n$n.json"
+done
+echo "== 3. kernels"
+"$micro" --benchmark_min_time=0.5 --benchmark_out="$out/microbench.json" --benchmark_out_format=json

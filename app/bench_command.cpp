@@ -53,10 +53,11 @@ double peak_rss_mib() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;
 }
 
-nlohmann::json bench_one(const std::string& name, const engine::Parameters& p, int threads,
+// Times `args.steps` steps of `sim` (continuing its run) with `threads` threads.
+nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int threads,
                          const BenchArgs& args) {
+  const engine::Parameters& p = sim.params();
   omp_set_num_threads(threads);
-  engine::Simulation sim(p);
   sim.run_steps(args.warmup);
   const engine::KernelTimers before = sim.timers();
   const auto builds_before = sim.neighbor_builds();
@@ -104,8 +105,10 @@ int run_bench(const BenchArgs& args) {
   for (const auto& c : args.cases) {
     const engine::Parameters p = case_params(c, args.overrides);
     engine::Simulation::validate(p);
+    // One packing per case; each thread count continues the same run.
+    engine::Simulation sim(p);
     for (int t : args.threads) {
-      const auto j = bench_one(c, p, t, args);
+      const auto j = bench_one(c, sim, t, args);
       const double s = j["seconds"].get<double>();
       const auto& k = j["kernels"];
       std::cout << fmt::format(

@@ -87,15 +87,20 @@ void screen_vtu(std::string_view file, const std::string& source) {
     if (name == "header_type") wide = value == "UInt64";
     if (name == "compressor") compressed = !value.empty();
   }
-  for (std::string_view tag : {"<DataArray", "<Array"}) {
-    for (std::size_t at = 0; (at = xml.find(tag, at)) != std::string_view::npos; ++at) {
-      const std::size_t after = at + tag.size();
-      if (after < xml.size() && xml[after] != ' ' && xml[after] != '\t' && xml[after] != '\n' &&
-          xml[after] != '\r' && xml[after] != '>' && xml[after] != '/')
-        continue;  // another element whose name starts the same
-      if (std::find(typed.begin(), typed.end(), at) == typed.end())
-        refuse("an array has no type");
-    }
+  // Every element is a known structural one or a typed array: VTK takes any child of
+  // FieldData/PointData/CellData as an array and dereferences a null one if it has no type.
+  constexpr std::array<std::string_view, 12> kStructure = {
+      "VTKFile", "UnstructuredGrid", "FieldData", "Piece",          "PointData", "CellData",
+      "Points",  "Cells",            "Collection", "InformationKey", "Value",     "DataSet"};
+  for (std::size_t at = 0; (at = xml.find('<', at)) != std::string_view::npos; ++at) {
+    if (at + 1 >= xml.size() || xml[at + 1] == '/' || xml[at + 1] == '?' || xml[at + 1] == '!')
+      continue;
+    std::string_view name = xml.substr(at + 1);
+    name = name.substr(0, name.find_first_of(" \t\r\n/>"));
+    if (std::find(kStructure.begin(), kStructure.end(), name) != kStructure.end()) continue;
+    if (name != "DataArray" && name != "Array")
+      refuse(fmt::format("unexpected element <{}>", name.substr(0, 40)));
+    if (std::find(typed.begin(), typed.end(), at) == typed.end()) refuse("an array has no type");
   }
   if (appended == std::string_view::npos) return;
   const std::size_t underscore = file.find('_', appended);

@@ -49,6 +49,21 @@ TEST(FuzzRegression, StringsWithControlCharactersRoundTripThroughConfigToToml) {
   EXPECT_EQ(io::physics_hash(q), io::physics_hash(p));
 }
 
+// Found by trying the checkpoint checks on `densa run --set ...`: active.force = 1e300 ran into
+// UB in the cell list (float-cast-overflow in CellList::coord), and contact.kn = 1e300 or a
+// strain of 1e300 overflowed the step count, so the run "completed" without a step.
+TEST(FuzzRegression, AbsurdForcesRatesAndRunLengthsAreInputErrors) {
+  engine::Parameters p;
+  p.active.fraction = 0.3;
+  p.active.force = 1.0;
+  EXPECT_NO_THROW(engine::Simulation::validate(p));
+  for (const char* set : {"active.force=1e300", "contact.kn=1e300", "shear.rate=1e200",
+                          "shear.strain=1e300"}) {
+    engine::Parameters q = io::parse_config("", "t", {"active.fraction=0.3", set});
+    EXPECT_THROW(engine::Simulation::validate(q), InputError) << set;
+  }
+}
+
 // --- checkpoint (fuzz/checkpoint_fuzzer.cpp) ---------------------------------------------------
 
 std::string slurp(const fs::path& f) {
@@ -164,6 +179,18 @@ TEST(FuzzRegression, VtuArrayWithoutATypeIsRefusedBeforeVtkSeesIt) {
   }
 }
 
+// vtu crash-1c4e7857: a FieldData child misspelt <DataArr ...>: VTK takes it as an untyped
+// array, the same null dereference.
+TEST(FuzzRegression, VtuWithAnUnknownElementIsRefusedBeforeVtkSeesIt) {
+  try {
+    io::screen_vtu(slurp(corpus("crash-1c4e7857-unknown-element.vtu")), "crash.vtu");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unexpected element <DataArr>"), std::string::npos)
+        << e.what();
+  }
+}
+
 // vtu crash-d91e3bf1: an appended zlib header declaring a 270 GB compressed block: VTK
 // allocates it before reading (std::bad_alloc; an out-of-memory abort under ASan).
 TEST(FuzzRegression, VtuDeclaringAHugeBlockIsRefusedBeforeVtkSeesIt) {
@@ -196,7 +223,8 @@ TEST(FuzzRegression, RenderRefusesTheVtuCrashInputs) {
   fs::create_directories(dir);
   for (const char* f :
        {"crash-32437dd9-unknown-array-type.vtu", "crash-d91e3bf1-huge-block-size.vtu",
-        "crash-efd2e0e7-zero-block-size.vtu", "crash-ca5acf77-array-without-type.vtu"}) {
+        "crash-efd2e0e7-zero-block-size.vtu", "crash-ca5acf77-array-without-type.vtu",
+        "crash-1c4e7857-unknown-element.vtu"}) {
     fs::copy_file(corpus(f), dir / "contacts_000000.vtu", fs::copy_options::overwrite_existing);
     EXPECT_THROW(render::load_scene(dir / "contacts_000000.vtu"), InputError) << f;
   }

@@ -29,6 +29,13 @@ class Activity {
   std::int64_t tumble_index(std::int64_t id, double time) const;
   Vec3 direction(std::int64_t id, double time) const;
 
+  // The same direction, remembered per particle until its next tumble (the force loop asks
+  // every step; the direction changes every tau_p). Safe to call concurrently for different
+  // ids; the result is identical to direction().
+  Vec3 direction_cached(std::int64_t id, double time) const;
+  // Sizes the cache for ids 0..n-1 (choose_active does it too).
+  void prepare_cache(std::size_t n) const;
+
  private:
   double fraction_ = 0.0;
   double force_ = 0.0;
@@ -36,6 +43,10 @@ class Activity {
   double start_time_ = 0.0;
   bool synchronous_ = false;
   std::uint64_t seed_ = 0;
+  // Per id: the phase p_i, and the last tumble index with its direction.
+  mutable std::vector<double> phase_;
+  mutable std::vector<std::int64_t> cached_index_;
+  mutable std::vector<Vec3> cached_direction_;
 };
 
 }  // namespace densa::engine

@@ -156,7 +156,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
     f += drag_coefficient(a) * (box.flow_velocity(p.position[i]) - p.velocity[i]);
     t += rotational_drag_coefficient(a) * (vorticity - p.omega[i]);
     // Activity F_a e_i (SPEC §1 item 4)
-    if (active_on && p.active[i]) f += fa * activity.direction(p.id[i], time);
+    if (active_on && p.active[i]) f += fa * activity.direction_cached(p.id[i], time);
     f += p.external_force[i];
     p.force[i] = f;
     p.torque[i] = t;

@@ -61,7 +61,6 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
 
   double max_overlap = 0.0;
   bool finite = true;
-  const double L = box.length();
   const double reach_extra = lubrication_on_ ? lubrication_.h_cut : 0.0;
 
   // ---- pair pass -------------------------------------------------------------------------
@@ -125,7 +124,6 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
     thread_pair_seconds_[static_cast<std::size_t>(omp_get_thread_num())] +=
         omp_get_wtime() - busy_from;
   }
-  (void)L;
   const double t1 = omp_get_wtime();
 
   // ---- particle pass: own pairs in fixed order, then one-body forces ------------------------

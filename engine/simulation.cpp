@@ -132,12 +132,14 @@ void Simulation::set_clock(double time, std::int64_t step) {
 
 void Simulation::refresh() {
   rebuild_neighbors();
-  const double t0 = omp_get_wtime();
+  evaluate_forces();
+}
+
+void Simulation::evaluate_forces() {
   last_stats_ = forces_.compute(particles_, pairs_, box_, activity_, time_, dt_);
   timers_.pair += forces_.pair_seconds;
   timers_.reduce += forces_.reduce_seconds;
   forces_.pair_seconds = forces_.reduce_seconds = 0.0;
-  (void)t0;
 }
 
 bool Simulation::needs_rebuild(double m2) const {
@@ -231,10 +233,7 @@ void Simulation::step() {
   const double t1 = omp_get_wtime();
   timers_.integrate += t1 - t0;
   if (needs_rebuild(max_disp2)) rebuild_neighbors();
-  last_stats_ = forces_.compute(p, pairs_, box_, activity_, time_, dt_);
-  timers_.pair += forces_.pair_seconds;
-  timers_.reduce += forces_.reduce_seconds;
-  forces_.pair_seconds = forces_.reduce_seconds = 0.0;
+  evaluate_forces();
   check_health(last_stats_);
   const double t2 = omp_get_wtime();
 #pragma omp parallel for schedule(static) if (n >= kParallelThreshold)

@@ -70,6 +70,7 @@ class Simulation {
   void set_build_time(double t) { build_time_ = t; }
 
  private:
+  void evaluate_forces();  // forces for the current state, into the store and the timers
   void check_health(const ForceStats& s);
   bool needs_rebuild(double max_displacement2) const;
   void rebuild_neighbors();

@@ -42,7 +42,11 @@ void validate_output(const engine::Parameters& p) {
 
 int run_command(const RunArgs& args, const RenderHook& render) {
   engine::Parameters p = io::load_config(args.config, args.overrides);
-  if (!args.out.empty()) p.output.dir = args.out;
+  if (!args.out.empty()) {
+    if (!io::is_valid_utf8(args.out))
+      throw InputError("--out: the directory name is not valid UTF-8");
+    p.output.dir = args.out;
+  }
   if (args.threads > 0) p.run.threads = args.threads;
   if (args.force) p.run.force = true;
   validate_output(p);

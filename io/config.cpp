@@ -235,15 +235,21 @@ void apply_table(Parameters& p, const toml::table& root, const std::string& orig
   }
 }
 
+}  // namespace
+
 // Well-formed UTF-8 (no overlong forms, surrogates or code points above U+10FFFF).
-bool is_utf8(const std::string& s) {
+bool is_valid_utf8(const std::string& s) {
   for (std::size_t k = 0; k < s.size();) {
     const auto c = static_cast<unsigned char>(s[k]);
     std::size_t len = 0;
-    if (c < 0x80) len = 1;
-    else if (c >= 0xC2 && c <= 0xDF) len = 2;
-    else if (c >= 0xE0 && c <= 0xEF) len = 3;
-    else if (c >= 0xF0 && c <= 0xF4) len = 4;
+    if (c < 0x80)
+      len = 1;
+    else if (c >= 0xC2 && c <= 0xDF)
+      len = 2;
+    else if (c >= 0xE0 && c <= 0xEF)
+      len = 3;
+    else if (c >= 0xF0 && c <= 0xF4)
+      len = 4;
     if (len == 0 || len > s.size() - k) return false;
     for (std::size_t m = 1; m < len; ++m)
       if ((static_cast<unsigned char>(s[k + m]) & 0xC0) != 0x80) return false;
@@ -255,8 +261,6 @@ bool is_utf8(const std::string& s) {
   }
   return true;
 }
-
-}  // namespace
 
 void apply_override(Parameters& p, const std::string& assignment) {
   const auto eq = assignment.find('=');
@@ -274,7 +278,7 @@ void apply_override(Parameters& p, const std::string& assignment) {
   } catch (const toml::parse_error&) {
     // A bare word (e.g. --set active.phase=synchronous) is a string; like one in a file it
     // must be UTF-8 (the config is written back as TOML and JSON).
-    if (!is_utf8(value))
+    if (!is_valid_utf8(value))
       throw InputError(
           fmt::format("--set {}.{}: the value is not valid UTF-8 text", section, name));
     t = toml::table{{"v", value}};

@@ -18,6 +18,10 @@ engine::Parameters load_config(const std::string& path, const std::vector<std::s
 engine::Parameters parse_config(const std::string& text, const std::string& origin,
                                 const std::vector<std::string>& overrides);
 
+// Well-formed UTF-8 (no overlong forms, surrogates or code points above U+10FFFF): every string
+// of the config is written back as TOML and JSON.
+bool is_valid_utf8(const std::string& s);
+
 // Apply one "section.key=value" override.
 void apply_override(engine::Parameters& p, const std::string& assignment);
 

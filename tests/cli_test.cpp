@@ -66,6 +66,11 @@ TEST(Cli, BadValuesAreRefusedWithCode2) {
     EXPECT_FALSE(fs::exists(out)) << set;
   }
   EXPECT_EQ(densa("run /nonexistent/config.toml").code, 2);
+  // A directory name that is not UTF-8 could not be written into summary.json: refused first.
+  const auto bad =
+      densa("run " + cfg.string() + " --out \"$(printf '" + (dir / "x").string() + "\\377')\"");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("UTF-8"), std::string::npos) << bad.output;
   EXPECT_EQ(densa("run " + cfg.string() + " --no-such-flag").code, 2);
   EXPECT_EQ(densa("resume /nonexistent/dir").code, 2);
 }

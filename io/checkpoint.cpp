@@ -19,15 +19,6 @@ namespace {
 constexpr char kMagic[8] = {'D', 'E', 'N', 'S', 'A', 'C', 'K', 'P'};
 constexpr std::uint32_t kEndianMark = 0x01020304;
 
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
 class Writer {
  public:
   template <class T>
@@ -111,8 +102,7 @@ void check_restored_state(const Reader& r, const engine::Parameters& prm,
   };
   for (std::size_t i = 0; i < n; ++i) {
     const engine::Vec3& x = p.position[i];
-    if (!(x.x >= 0.0 && x.x < length && x.y >= 0.0 && x.y < length && x.z >= 0.0 &&
-          x.z < length))
+    if (!(x.x >= 0.0 && x.x < length && x.y >= 0.0 && x.y < length && x.z >= 0.0 && x.z < length))
       r.corrupt(fmt::format("particle {} is outside the box", i));
     if (!finite(p.velocity[i]) || !finite(p.omega[i]) || !finite(p.force[i]) ||
         !finite(p.torque[i]) || !finite(p.displacement[i]) || !finite(p.external_force[i]))
@@ -123,9 +113,8 @@ void check_restored_state(const Reader& r, const engine::Parameters& prm,
           std::isfinite(p.inertia[i])))
       r.corrupt(fmt::format("particle {} has a non-positive mass or inertia", i));
     // The next step must not carry it across more than half the box.
-    const double reach =
-        dt * (norm(p.velocity[i]) +
-              dt * (norm(p.force[i]) + norm(p.external_force[i])) / p.mass[i]);
+    const double reach = dt * (norm(p.velocity[i]) +
+                               dt * (norm(p.force[i]) + norm(p.external_force[i])) / p.mass[i]);
     if (!(reach < 0.5 * length)) r.corrupt(fmt::format("particle {} moves too fast", i));
     const std::int64_t id = p.id[i];
     if (id < 0 || static_cast<std::uint64_t>(id) >= n || seen[static_cast<std::size_t>(id)])

@@ -373,9 +373,12 @@ std::uint64_t physics_hash(const Parameters& p) {
   j["run"].erase("threads");
   j["shear"].erase("strain");
   j["analysis"].erase("steady_start");
-  const std::string s = j.dump();
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
-  for (unsigned char c : s) {
+  return fnv1a(j.dump());
+}
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : bytes) {
     h ^= c;
     h *= 1099511628211ULL;
   }

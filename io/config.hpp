@@ -29,6 +29,9 @@ void apply_override(engine::Parameters& p, const std::string& assignment);
 nlohmann::json config_to_json(const engine::Parameters& p);
 std::string config_to_toml(const engine::Parameters& p);
 
+// FNV-1a of a byte string (config hashes, checkpoint checksums).
+std::uint64_t fnv1a(const std::string& bytes);
+
 // Hash of the keys that define the physics (everything but output.*, run.threads and
 // shear.strain): a checkpoint is only resumed with the same physics.
 std::uint64_t physics_hash(const engine::Parameters& p);

@@ -1,30 +1,20 @@
 // `densa analyze` recomputes c(r) from the particle frames: with frames at the run's own
 // sampling strains it must reproduce the run's velocity_correlation.csv exactly.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "tests/cli_helpers.hpp"
 
 namespace densa {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int densa(const std::string& args) {
-  const int status =
-      std::system((std::string(DENSA_BINARY) + " " + args + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int densa(const std::string& args) { return testing_support::run_densa(args).code; }
+using testing_support::read_file;
 
 TEST(Analyze, ReproducesTheRunsVelocityCorrelationFromItsFrames) {
   const fs::path dir = fs::path(::testing::TempDir()) / "densa_analyze";
@@ -37,9 +27,9 @@ TEST(Analyze, ReproducesTheRunsVelocityCorrelationFromItsFrames) {
   ASSERT_EQ(densa("analyze " + (dir / "run").string() + " --from 0.002 --out " +
                   (dir / "again.csv").string()),
             0);
-  const std::string original = read(dir / "run" / "velocity_correlation.csv");
+  const std::string original = read_file(dir / "run" / "velocity_correlation.csv");
   ASSERT_FALSE(original.empty());
-  EXPECT_EQ(original, read(dir / "again.csv"));
+  EXPECT_EQ(original, read_file(dir / "again.csv"));
   EXPECT_EQ(densa("analyze " + (dir / "nothing").string()), 2);
 }
 

@@ -1,35 +1,18 @@
 // The command-line contract (SPEC §3): exit codes, messages naming the problem, nothing written
 // on bad input, a diagnostic and the earlier output kept after a physical failure.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+
+#include "tests/cli_helpers.hpp"
 
 namespace densa {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
-Result densa(const std::string& args) {
-  const fs::path log = fs::path(::testing::TempDir()) / "densa_cli_output.txt";
-  const std::string cmd = std::string(DENSA_BINARY) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.output = ss.str();
-  return r;
-}
+using testing_support::run_densa;
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::path(::testing::TempDir()) / ("densa_cli_" + name);
@@ -48,7 +31,7 @@ TEST(Cli, UnknownKeyExitsWithCode2AndWritesNothing) {
   const auto dir = scratch("unknown");
   const auto cfg = write_config(dir, "[system]\nn = 200\nbogus = 1\n");
   const auto out = dir / "out";
-  const auto r = densa("run " + cfg.string() + " --out " + out.string());
+  const auto r = run_densa("run " + cfg.string() + " --out " + out.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("system.bogus"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
@@ -60,19 +43,19 @@ TEST(Cli, BadValuesAreRefusedWithCode2) {
   for (const std::string set :
        {"system.phi=0.8", "system.n=-5", "contact.kn=-1", "run.dt=0.05", "system.phi=0.69"}) {
     const auto out = dir / "out";
-    const auto r = densa("run " + cfg.string() + " --out " + out.string() + " --set " + set);
+    const auto r = run_densa("run " + cfg.string() + " --out " + out.string() + " --set " + set);
     EXPECT_EQ(r.code, 2) << set << ": " << r.output;
     EXPECT_NE(r.output.find(set.substr(0, set.find('='))), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out)) << set;
   }
-  EXPECT_EQ(densa("run /nonexistent/config.toml").code, 2);
+  EXPECT_EQ(run_densa("run /nonexistent/config.toml").code, 2);
   // A directory name that is not UTF-8 could not be written into summary.json: refused first.
   const auto bad =
-      densa("run " + cfg.string() + " --out \"$(printf '" + (dir / "x").string() + "\\377')\"");
+      run_densa("run " + cfg.string() + " --out \"$(printf '" + (dir / "x").string() + "\\377')\"");
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_NE(bad.output.find("UTF-8"), std::string::npos) << bad.output;
-  EXPECT_EQ(densa("run " + cfg.string() + " --no-such-flag").code, 2);
-  EXPECT_EQ(densa("resume /nonexistent/dir").code, 2);
+  EXPECT_EQ(run_densa("run " + cfg.string() + " --no-such-flag").code, 2);
+  EXPECT_EQ(run_densa("resume /nonexistent/dir").code, 2);
 }
 
 TEST(Cli, ExplosionStopsWithCode3AndKeepsTheOutput) {
@@ -84,7 +67,7 @@ TEST(Cli, ExplosionStopsWithCode3AndKeepsTheOutput) {
                    "[run]\ndt = 0.2\nforce = true\n[shear]\nstrain = 1.0\nrate = 0.01\n"
                    "[output]\nthermo_every = 0.002\ncheckpoint_every = 0\n");
   const auto out = dir / "out";
-  const auto r = densa("run " + cfg.string() + " --out " + out.string());
+  const auto r = run_densa("run " + cfg.string() + " --out " + out.string());
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("step"), std::string::npos);
   EXPECT_NE(r.output.find("particles"), std::string::npos) << r.output;
@@ -99,7 +82,7 @@ TEST(Cli, ShortRunWritesThermoSummaryAndCheckpoint) {
                                 "[system]\nn = 200\nphi = 0.45\n[shear]\nstrain = 0.004\n"
                                 "[output]\nthermo_every = 0.001\ncheckpoint_every = 0.002\n");
   const auto out = dir / "out";
-  const auto r = densa("run " + cfg.string() + " --out " + out.string() + " --threads 2");
+  const auto r = run_densa("run " + cfg.string() + " --out " + out.string() + " --threads 2");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"thermo.csv", "summary.json", "checkpoint.bin", "config.toml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;

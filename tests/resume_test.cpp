@@ -2,34 +2,24 @@
 // thermo rows and .pvd entries as a straight run to 2s, with no duplicated or lost rows, and
 // rows written after the checkpoint (a killed run) are dropped.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "tests/cli_helpers.hpp"
 
 namespace densa {
 namespace {
 
 namespace fs = std::filesystem;
 
-int densa(const std::string& args) {
-  const std::string cmd = std::string(DENSA_BINARY) + " " + args + " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string read(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+int densa(const std::string& args) { return testing_support::run_densa(args).code; }
+using testing_support::read_file;
 
 std::vector<std::string> lines(const fs::path& f) {
   std::vector<std::string> out;
-  std::stringstream ss(read(f));
+  std::stringstream ss(read_file(f));
   for (std::string l; std::getline(ss, l);) out.push_back(l);
   return out;
 }
@@ -56,11 +46,13 @@ TEST(Resume, ContinuesExactlyWithoutDuplicatedOrLostRows) {
   const auto b = lines(dir / "split" / "thermo.csv");
   ASSERT_EQ(a.size(), 8u);  // header + strains 0, 0.001, ..., 0.006
   EXPECT_EQ(a, b);
-  EXPECT_EQ(read(dir / "straight" / "particles.pvd"), read(dir / "split" / "particles.pvd"));
-  EXPECT_EQ(read(dir / "straight" / "contacts.pvd"), read(dir / "split" / "contacts.pvd"));
+  EXPECT_EQ(read_file(dir / "straight" / "particles.pvd"),
+            read_file(dir / "split" / "particles.pvd"));
+  EXPECT_EQ(read_file(dir / "straight" / "contacts.pvd"),
+            read_file(dir / "split" / "contacts.pvd"));
   // The last frames are identical files: the same state was written.
-  EXPECT_EQ(read(dir / "straight" / "particles_000003.vtu"),
-            read(dir / "split" / "particles_000003.vtu"));
+  EXPECT_EQ(read_file(dir / "straight" / "particles_000003.vtu"),
+            read_file(dir / "split" / "particles_000003.vtu"));
 }
 
 }  // namespace

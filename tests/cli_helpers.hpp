@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -26,12 +27,17 @@ struct CliResult {
 
 // Runs `densa ARGS` through the shell (ARGS may use shell quoting).
 inline CliResult run_densa(const std::string& args) {
-  const auto log = std::filesystem::path(::testing::TempDir()) / "densa_cli_output.txt";
+  // One log per call: ctest runs tests as parallel processes sharing the temp dir.
+  static int calls = 0;
+  const auto log =
+      std::filesystem::path(::testing::TempDir()) /
+      ("densa_cli_output_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) + ".txt");
   const std::string cmd = std::string(DENSA_BINARY) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.output = read_file(log);
+  std::filesystem::remove(log);
   return r;
 }
 

@@ -58,7 +58,10 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
                          const BenchArgs& args) {
   const engine::Parameters& p = sim.params();
   omp_set_num_threads(threads);
+  // As in a run between outputs: no pair detail (docs/performance.md).
+  sim.set_pair_detail(false);
   sim.run_steps(args.warmup);
+  sim.reset_load_balance();
   const engine::KernelTimers before = sim.timers();
   const auto builds_before = sim.neighbor_builds();
   const double strain0 = sim.strain();
@@ -86,7 +89,7 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
                       {"pair_evaluations_per_second",
                        pair_s > 0 ? static_cast<double>(sim.pairs().size()) * steps / pair_s : 0.0},
                       {"neighbor_builds", sim.neighbor_builds() - builds_before},
-      {"load_imbalance", sim.forces().pair_load_imbalance()},
+                      {"load_imbalance", sim.forces().pair_load_imbalance()},
                       {"peak_rss_mib", peak_rss_mib()},
                       {"kernels",
                        {{"neighbor", now.neighbor - before.neighbor},

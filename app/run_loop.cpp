@@ -154,6 +154,11 @@ int run_loop(RunContext& ctx) {
   try {
     observe(true);
     while (sim.step_count() < total_steps) {
+      // Only the steps whose stress or contact network is read record the pair detail.
+      const std::int64_t next = sim.step_count() + 1;
+      auto due_at = [&](std::int64_t k) { return k > 0 && next % k == 0; };
+      sim.set_pair_detail(due_at(k_thermo) || due_at(k_vtk) || due_at(k_render) ||
+                          next >= total_steps);
       sim.step();
       observe(false);
     }

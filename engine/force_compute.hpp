@@ -1,7 +1,9 @@
-// Evaluates every force of SPEC §1 for the current positions and (half-step) velocities:
-// 1. pair pass, in parallel over pairs, into PairForces (lubrication, contact + history);
-// 2. particle pass, in parallel over particles: each sums its own pairs in a fixed order,
-//    then adds its one-body forces (Stokes drag, activity).
+// Evaluates every force of SPEC §1 for the current positions and (half-step) velocities, in one
+// parallel region:
+// 1. pair pass, over pairs, into PairForces (lubrication, contact + history);
+// 2. particle pass, over particles: each sums its own pairs in a fixed order, then adds its
+//    one-body forces (Stokes drag, activity) and, when asked, takes the closing half kick of
+//    velocity Verlet (u += dt/2 F/m, w += dt/2 T/I) while the sums are still in registers.
 // No atomics: the result is bitwise the same for any thread count.
 #pragma once
 
@@ -28,18 +30,27 @@ class ForceCompute {
   ForceCompute() = default;
   explicit ForceCompute(const Parameters& p);
 
+  // half_kick > 0: also u += half_kick F/m, w += half_kick T/I for every particle.
+  // detail: also fill the detail arrays of PairForces (stress, contact network).
   ForceStats compute(ParticleStore& particles, PairList& pairs, const LeesEdwardsBox& box,
-                     const Activity& activity, double time, double dt);
+                     const Activity& activity, double time, double dt, double half_kick = 0.0,
+                     bool detail = true);
 
   const PairForces& pair_forces() const { return pair_forces_; }
+  // The contact part of pair k's force at the last evaluation (k touching: state has
+  // kPairContact), from the positions and the updated spring, exactly as the step applied it.
+  ContactForce contact_forces(const ParticleStore& particles, const PairList& pairs,
+                              const LeesEdwardsBox& box, std::size_t k) const;
   const ContactModel& contact_model() const { return contact_; }
   const LubricationModel& lubrication_model() const { return lubrication_; }
   bool lubrication_enabled() const { return lubrication_on_; }
   double drag_coefficient(double radius) const;             // 6 pi eta a
   double rotational_drag_coefficient(double radius) const;  // 8 pi eta a^3
 
-  // Busy time of the slowest thread over the mean, minus 1, in the pair pass (0: balanced).
+  // Busy time of the slowest thread over the mean, minus 1, in the pair pass (0: balanced),
+  // accumulated since the last reset_load_balance().
   double pair_load_imbalance() const;
+  void reset_load_balance() { thread_pair_seconds_.assign(thread_pair_seconds_.size(), 0.0); }
 
   double pair_seconds = 0.0;
   double reduce_seconds = 0.0;
@@ -50,9 +61,12 @@ class ForceCompute {
   bool lubrication_on_ = true;
   double viscosity_ = 0.1;
   PairForces pair_forces_;
-  double squeeze_pref_[2][2] = {{0, 0}, {0, 0}};
-  double shear_pref_[2][2] = {{0, 0}, {0, 0}};
+  PairConstants constants_[2][2];  // by size class (type & 1) of i and j
   std::int64_t table_build_ = -1;
+  void refresh_constants(const ParticleStore& particles);
+  template <bool kLubrication, bool kDetail>
+  void pair_pass(ParticleStore& particles, PairList& pairs, const LeesEdwardsBox& box, double dt,
+                 double& max_overlap);
   std::vector<double> thread_pair_seconds_;
 };
 

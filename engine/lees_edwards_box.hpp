@@ -61,10 +61,14 @@ class LeesEdwardsBox {
       u.x -= ny * shear_rate_ * length_;
       if (r.y >= length_) r.y -= length_;  // guard against rounding to exactly L
     }
-    r.x -= std::floor(r.x / length_) * length_;
-    r.z -= std::floor(r.z / length_) * length_;
-    if (r.x >= length_) r.x -= length_;
-    if (r.z >= length_) r.z -= length_;
+    if (r.x >= length_ || r.x < 0.0) {
+      r.x -= std::floor(r.x / length_) * length_;
+      if (r.x >= length_) r.x -= length_;
+    }
+    if (r.z >= length_ || r.z < 0.0) {
+      r.z -= std::floor(r.z / length_) * length_;
+      if (r.z >= length_) r.z -= length_;
+    }
   }
 
   // Background flow U(r) = rate * y x, vorticity Omega = -rate/2 z (SPEC §1).

@@ -17,42 +17,11 @@
 
 namespace densa::engine {
 
-struct PairGeometry {
-  Vec3 n;          // unit normal, from j to i
-  double d = 0.0;  // centre distance
-  double h = 0.0;  // surface gap (negative: overlap)
-  double a_min = 0.0;
-  double arm_i = 0.0, arm_j = 0.0;  // lever arms l_i, l_j
-};
-
-inline PairGeometry pair_geometry(const Vec3& r_ij, double ai, double aj) {
-  PairGeometry g;
-  g.d = norm(r_ij);
-  g.n = (1.0 / g.d) * r_ij;
-  g.h = g.d - ai - aj;
-  g.a_min = ai < aj ? ai : aj;
-  const double s = g.d / (ai + aj);
-  g.arm_i = ai * s;
-  g.arm_j = aj * s;
-  return g;
-}
-
-// du = u_i - u_j - (l_i w_i + l_j w_j) x n   (du_lin = u_i - u_j, image velocity included).
-inline Vec3 surface_velocity_difference(const PairGeometry& g, const Vec3& du_lin, const Vec3& wi,
-                                        const Vec3& wj) {
-  return du_lin - cross(g.arm_i * wi + g.arm_j * wj, g.n);
-}
-
-// ---- Lubrication (SPEC §1 item 2) ---------------------------------------------------------
+// ---- Lubrication model (SPEC §1 item 2) ---------------------------------------------------
 struct LubricationModel {
   double viscosity = 0.1;
   double h_cut = 0.5;   // in units of a'
   double h_min = 1e-3;  // in units of a'
-};
-
-struct LubricationForce {
-  Vec3 squeeze;  // on i
-  Vec3 shear;    // on i (tangential: makes the torques)
 };
 
 // Shear resistance prefactor 6 pi eta a_i * 4 beta (2 + beta + 2 beta^2) / (15 (1 + beta)^3),
@@ -70,17 +39,95 @@ inline double lubrication_squeeze_prefactor(double viscosity, double ai, double 
   return 6.0 * M_PI * viscosity * ai * ai * aj * aj / (s * s);
 }
 
-// F_sq = -X_A (du.n) n, X_A = squeeze_pref / h;  F_sh = -Y_A (du - (du.n) n),
-// Y_A = shear_pref ln(a'/h); h <- max(h, h_min a'); zero for h > h_cut a'.
-inline bool lubrication_force(const LubricationModel& m, const PairGeometry& g, const Vec3& du,
-                              double squeeze_pref, double shear_pref, LubricationForce& out) {
-  if (g.h > m.h_cut * g.a_min) return false;
-  const double h_floor = m.h_min * g.a_min;
-  const double h = g.h > h_floor ? g.h : h_floor;
+// Everything about a pair that depends only on its two radii, computed once per pair of size
+// classes (engine/force_compute.cpp keeps the 2x2 table), so that the pair loop does no
+// division by a radius and no logarithm for touching pairs.
+struct PairConstants {
+  double radius_sum = 2.0;      // a_i + a_j
+  double inv_radius_sum = 0.5;  // 1 / (a_i + a_j)
+  double share_i = 0.5;         // a_i / (a_i + a_j): l_i = share_i d
+  double share_j = 0.5;
+  double a_min = 1.0;              // a'
+  double reach2 = 4.0;             // squared centre distance below which the pair interacts
+  double lub_gap_cut = 0.5;        // h_cut a'
+  double lub_gap_floor = 1e-3;     // h_min a'
+  double squeeze_prefactor = 0.0;  // X_A h
+  double shear_prefactor = 0.0;    // Y_A / ln(a'/h)
+  double squeeze_at_floor = 0.0;   // X_A at h = h_min a'
+  double shear_at_floor = 0.0;     // Y_A at h = h_min a'
+};
+
+// reach = a_i + a_j + h_cut a' with lubrication, a_i + a_j (contact only) without.
+inline PairConstants pair_constants(double ai, double aj, const LubricationModel& m,
+                                    bool lubrication = true) {
+  PairConstants c;
+  c.radius_sum = ai + aj;
+  c.inv_radius_sum = 1.0 / c.radius_sum;
+  c.share_i = ai / c.radius_sum;
+  c.share_j = aj / c.radius_sum;
+  c.a_min = ai < aj ? ai : aj;
+  const double reach = c.radius_sum + (lubrication ? m.h_cut * c.a_min : 0.0);
+  c.reach2 = reach * reach;
+  c.lub_gap_cut = m.h_cut * c.a_min;
+  c.lub_gap_floor = m.h_min * c.a_min;
+  c.squeeze_prefactor = lubrication_squeeze_prefactor(m.viscosity, ai, aj);
+  c.shear_prefactor = lubrication_shear_prefactor(m.viscosity, ai, aj);
+  c.squeeze_at_floor = c.squeeze_prefactor / c.lub_gap_floor;
+  c.shear_at_floor = c.shear_prefactor * std::log(c.a_min / c.lub_gap_floor);
+  return c;
+}
+
+struct PairGeometry {
+  Vec3 n;          // unit normal, from j to i
+  double d = 0.0;  // centre distance
+  double h = 0.0;  // surface gap (negative: overlap)
+  double a_min = 0.0;
+  double arm_i = 0.0, arm_j = 0.0;  // lever arms l_i, l_j
+  double arm_scale = 0.0;           // d / (a_i + a_j): l_i = a_i arm_scale
+};
+
+// The pair loop's geometry: d2 = |r_ij|^2 is already known there.
+inline PairGeometry pair_geometry(const Vec3& r_ij, double d2, const PairConstants& c) {
+  PairGeometry g;
+  g.d = std::sqrt(d2);
+  g.n = (1.0 / g.d) * r_ij;
+  g.h = g.d - c.radius_sum;
+  g.a_min = c.a_min;
+  g.arm_scale = g.d * c.inv_radius_sum;
+  g.arm_i = g.d * c.share_i;
+  g.arm_j = g.d * c.share_j;
+  return g;
+}
+
+inline PairGeometry pair_geometry(const Vec3& r_ij, double ai, double aj) {
+  return pair_geometry(r_ij, norm2(r_ij), pair_constants(ai, aj, LubricationModel{}));
+}
+
+// du = u_i - u_j - (l_i w_i + l_j w_j) x n   (du_lin = u_i - u_j, image velocity included).
+inline Vec3 surface_velocity_difference(const PairGeometry& g, const Vec3& du_lin, const Vec3& wi,
+                                        const Vec3& wj) {
+  return du_lin - cross(g.arm_i * wi + g.arm_j * wj, g.n);
+}
+
+// ---- Lubrication (SPEC §1 item 2) ---------------------------------------------------------
+struct LubricationForce {
+  Vec3 squeeze;  // on i
+  Vec3 shear;    // on i (tangential: makes the torques)
+};
+
+// F_sq = -X_A (du.n) n, X_A = squeeze_prefactor / h;  F_sh = -Y_A (du - (du.n) n),
+// Y_A = shear_prefactor ln(a'/h); h <- max(h, h_min a'); zero for h > h_cut a'.
+inline bool lubrication_force(const PairConstants& c, const PairGeometry& g, const Vec3& du,
+                              LubricationForce& out) {
+  if (g.h > c.lub_gap_cut) return false;
+  double xa = c.squeeze_at_floor, ya = c.shear_at_floor;
+  if (g.h > c.lub_gap_floor) {
+    const double inv_h = 1.0 / g.h;
+    xa = c.squeeze_prefactor * inv_h;
+    ya = c.shear_prefactor * std::log(c.a_min * inv_h);
+  }
   const double un = dot(du, g.n);
   const Vec3 ut = du - un * g.n;
-  const double xa = squeeze_pref / h;
-  const double ya = shear_pref * std::log(g.a_min / h);
   out.squeeze = (-xa * un) * g.n;
   out.shear = -ya * ut;
   return true;
@@ -99,6 +146,17 @@ struct ContactForce {
   bool sliding = false;
 };
 
+// The forces of a contact with spring xi (already updated for this step): F_n = k_n delta n,
+// F_t = -k_t xi. The pair loop and the readers of the contact network (stress, frames) both
+// call it, so the force a frame shows is the force the step applied, to the bit.
+inline ContactForce spring_forces(const ContactModel& m, const PairGeometry& g, const Vec3& xi) {
+  ContactForce out;
+  const double fn = m.kn * (-g.h);
+  out.normal = fn * g.n;
+  out.tangential = -m.kt * xi;
+  return out;
+}
+
 // Keeps the spring in the current tangent plane with its length: xi <- |xi| P(xi)/|P(xi)|,
 // P(xi) = xi - (xi.n) n.
 inline Vec3 rotate_into_tangent_plane(const Vec3& xi, const Vec3& n) {
@@ -114,23 +172,21 @@ inline Vec3 rotate_into_tangent_plane(const Vec3& xi, const Vec3& n) {
 // |k_t xi| <= mu_p k_n delta (xi rescaled onto the limit when exceeded). Updates xi.
 inline ContactForce contact_force(const ContactModel& m, const PairGeometry& g, const Vec3& du,
                                   double dt, Vec3& xi) {
-  ContactForce out;
-  const double delta = -g.h;
-  const double fn = m.kn * delta;
-  out.normal = fn * g.n;
+  bool sliding = false;
   if (m.friction <= 0.0) {
     xi = Vec3{};
-    return out;
+  } else {
+    const Vec3 ut = du - dot(du, g.n) * g.n;
+    xi = rotate_into_tangent_plane(xi, g.n) + dt * ut;
+    const double ft_max = m.friction * (m.kn * (-g.h));
+    const double ft = m.kt * norm(xi);
+    if (ft > ft_max) {
+      xi *= ft_max / ft;
+      sliding = true;
+    }
   }
-  const Vec3 ut = du - dot(du, g.n) * g.n;
-  xi = rotate_into_tangent_plane(xi, g.n) + dt * ut;
-  const double ft_max = m.friction * fn;
-  const double ft = m.kt * norm(xi);
-  if (ft > ft_max) {
-    xi *= ft_max / ft;
-    out.sliding = true;
-  }
-  out.tangential = -m.kt * xi;
+  ContactForce out = spring_forces(m, g, xi);
+  out.sliding = sliding;
   return out;
 }
 

@@ -132,11 +132,11 @@ void Simulation::set_clock(double time, std::int64_t step) {
 
 void Simulation::refresh() {
   rebuild_neighbors();
-  evaluate_forces();
+  evaluate_forces(0.0, true);
 }
 
-void Simulation::evaluate_forces() {
-  last_stats_ = forces_.compute(particles_, pairs_, box_, activity_, time_, dt_);
+void Simulation::evaluate_forces(double half_kick, bool detail) {
+  last_stats_ = forces_.compute(particles_, pairs_, box_, activity_, time_, dt_, half_kick, detail);
   timers_.pair += forces_.pair_seconds;
   timers_.reduce += forces_.reduce_seconds;
   forces_.pair_seconds = forces_.reduce_seconds = 0.0;
@@ -153,7 +153,8 @@ bool Simulation::needs_rebuild(double m2) const {
 
 void Simulation::spatial_sort() {
   // Order particles by cell (x-major), so that pairs and particles near in space are near in
-  // memory. Deterministic: a stable sort by cell index.
+  // memory. Deterministic: a stable sort by cell index. (A Z-order curve was measured slower:
+  // 2.3e6 against 3.2e6 particle-steps/s at N = 10^6 — docs/performance.md.)
   CellList cells;
   cells.build(particles_.position, box_, cutoff_.list_distance(max_radius_, max_radius_));
   const auto& order = cells.sorted();
@@ -173,16 +174,19 @@ void Simulation::rebuild_neighbors() {
 
 void Simulation::check_health(const ForceStats& s) {
   if (s.finite && s.max_overlap <= params_.run.max_overlap) return;
-  // Find the offending pair for the diagnostic (serial, only on failure).
+  // Find the offending pair for the diagnostic (serial, only on failure): the largest overlap
+  // from the positions, or the first non-finite pair sum.
   const auto& pf = forces_.pair_forces();
   std::int64_t worst = -1;
   double worst_overlap = -1.0;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     if (pf.state[k] == kPairApart) continue;
     const auto i = pairs_.first()[k], j = pairs_.second()[k];
-    const double ov =
-        pf.normal[k] / params_.contact.kn / std::min(particles_.radius[i], particles_.radius[j]);
-    const bool bad = !std::isfinite(pf.hydro[k].x + pf.contact[k].x);
+    const double ai = particles_.radius[i], aj = particles_.radius[j];
+    const double d = norm(box_.minimum_image(particles_.position[i], particles_.position[j]).r);
+    const double ov = (ai + aj - d) / std::min(ai, aj);
+    const Vec3& f = pf.sum[k].force;
+    const bool bad = !std::isfinite(f.x + f.y + f.z);
     if (bad || ov > worst_overlap) {
       worst_overlap = bad ? 1e300 : ov;
       worst = static_cast<std::int64_t>(k);
@@ -212,36 +216,41 @@ void Simulation::step() {
   ParticleStore& p = particles_;
   const std::size_t n = p.size();
   const double half = 0.5 * dt_;
+  const double dt = dt_;
   const double rate = params_.shear.rate;
   // Next clock first: the box offset at t(n+1) is used by wrap() and the forces.
   ++step_;
   time_ = static_cast<double>(step_) * dt_;
   box_.set_strain(strain());
+  const LeesEdwardsBox box = box_;
+  Vec3* position = p.position.data();
+  Vec3* velocity = p.velocity.data();
+  Vec3* omega = p.omega.data();
+  Vec3* displacement = p.displacement.data();
+  const Vec3* force = p.force.data();
+  const Vec3* torque = p.torque.data();
+  const double* mass = p.mass.data();
+  const double* inertia = p.inertia.data();
   double max_disp2 = 0.0;
+  // Opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
+  // u += dt/2 F/m, w += dt/2 T/I, r += dt u.
 #pragma omp parallel for schedule(static) reduction(max : max_disp2) if (n >= kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] += (half / p.mass[i]) * p.force[i];
-    p.omega[i] += (half / p.inertia[i]) * p.torque[i];
+    velocity[i] += (half / mass[i]) * force[i];
+    omega[i] += (half / inertia[i]) * torque[i];
     // Non-affine displacement (for the skin criterion): (u - rate y x) dt.
-    Vec3 na = p.velocity[i];
-    na.x -= rate * p.position[i].y;
-    p.displacement[i] += dt_ * na;
-    max_disp2 = std::max(max_disp2, norm2(p.displacement[i]));
-    p.position[i] += dt_ * p.velocity[i];
-    box_.wrap(p.position[i], p.velocity[i]);
+    Vec3 na = velocity[i];
+    na.x -= rate * position[i].y;
+    displacement[i] += dt * na;
+    max_disp2 = std::max(max_disp2, norm2(displacement[i]));
+    position[i] += dt * velocity[i];
+    box.wrap(position[i], velocity[i]);
   }
-  const double t1 = omp_get_wtime();
-  timers_.integrate += t1 - t0;
+  timers_.integrate += omp_get_wtime() - t0;
   if (needs_rebuild(max_disp2)) rebuild_neighbors();
-  evaluate_forces();
+  // Forces at t(n+1) and, in the same pass, the closing half kick u += dt/2 F/m.
+  evaluate_forces(half, pair_detail_);
   check_health(last_stats_);
-  const double t2 = omp_get_wtime();
-#pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] += (half / p.mass[i]) * p.force[i];
-    p.omega[i] += (half / p.inertia[i]) * p.torque[i];
-  }
-  timers_.integrate += omp_get_wtime() - t2;
 }
 
 }  // namespace densa::engine

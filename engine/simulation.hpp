@@ -36,8 +36,16 @@ class Simulation {
     for (std::int64_t k = 0; k < n; ++k) step();
   }
 
-  // Rebuild pair list (and possibly sort) now, then evaluate forces for the current state.
+  // Rebuild pair list (and possibly sort) now, then evaluate forces for the current state
+  // (with the pair detail).
   void refresh();
+
+  // Whether the following steps record the per-pair detail (contact and lubrication parts,
+  // |F_n|, |F_t|) that the stress, the contact network and the renderer read. On by default;
+  // the run loop turns it on only for the steps it observes (docs/performance.md).
+  void set_pair_detail(bool on) { pair_detail_ = on; }
+  // Start a new window for ForceCompute::pair_load_imbalance().
+  void reset_load_balance() { forces_.reset_load_balance(); }
 
   double time() const { return time_; }
   double strain() const { return params_.shear.rate * time_; }
@@ -70,7 +78,10 @@ class Simulation {
   void set_build_time(double t) { build_time_ = t; }
 
  private:
-  void evaluate_forces();  // forces for the current state, into the store and the timers
+  // Forces for the current state, into the store and the timers; half_kick > 0 also applies
+  // u += half_kick F/m, w += half_kick T/I (the closing half kick of a step); detail: fill the
+  // per-pair detail arrays (engine/pair_forces.hpp).
+  void evaluate_forces(double half_kick, bool detail);
   void check_health(const ForceStats& s);
   bool needs_rebuild(double max_displacement2) const;
   void rebuild_neighbors();
@@ -90,6 +101,7 @@ class Simulation {
   double build_time_ = 0.0;
   double max_radius_ = 0.0;
   std::int64_t step_ = 0;
+  bool pair_detail_ = true;
 };
 
 }  // namespace densa::engine

@@ -10,13 +10,17 @@ StressParts compute_stress(const Simulation& sim) {
   const auto& box = sim.box();
   const auto& pairs = sim.pairs();
   const auto& pf = sim.forces().pair_forces();
+  pf.require_detail();
   const double inv_v = 1.0 / box.volume();
   // Serial sums in pair order: the same for any thread count.
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     if (pf.state[k] == kPairApart) continue;
     const auto i = pairs.first()[k], j = pairs.second()[k];
     const Vec3 r = box.minimum_image(p.position[i], p.position[j]).r;
-    add_outer(s.contact, r, pf.contact[k], -inv_v);
+    if (pf.state[k] & kPairContact) {
+      const ContactForce c = sim.forces().contact_forces(p, pairs, box, k);
+      add_outer(s.contact, r, c.normal + c.tangential, -inv_v);
+    }
     add_outer(s.hydro, r, pf.hydro[k], -inv_v);
   }
   double sum_a3 = 0.0;

@@ -17,6 +17,7 @@ Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
   const std::size_t n = p.size();
   const auto& pairs = sim.pairs();
   const auto& pf = sim.forces().pair_forces();
+  pf.require_detail();
 
   ParticleFrame& out = f.particles;
   out.position.resize(n);
@@ -66,10 +67,20 @@ Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
     c.position_i.push_back(arr(p.position[i]));
     c.position_j.push_back(arr(p.position[j]));
     c.separation.push_back(arr(r));
-    c.force.push_back(arr(pf.contact[k]));
-    c.fn.push_back(pf.normal[k]);
-    c.ft.push_back(pf.tangential[k]);
-    c.overlap.push_back(contact ? pf.normal[k] / kn : p.radius[i] + p.radius[j] - engine::norm(r));
+    // Overlap delta = a_i + a_j - |r| (the negative gap for a lubrication-only pair).
+    const double overlap = p.radius[i] + p.radius[j] - engine::norm(r);
+    engine::Vec3 force{};
+    double fn = 0.0, ft = 0.0;
+    if (contact) {
+      const engine::ContactForce cf = sim.forces().contact_forces(p, pairs, sim.box(), k);
+      force = cf.normal + cf.tangential;
+      fn = kn * overlap;
+      ft = engine::norm(cf.tangential);
+    }
+    c.force.push_back(arr(force));
+    c.fn.push_back(fn);
+    c.ft.push_back(ft);
+    c.overlap.push_back(overlap);
     c.sliding.push_back((state & engine::kPairSliding) ? 1 : 0);
     c.lubrication_only.push_back(contact ? 0 : 1);
     c.i.push_back(p.id[i]);

@@ -5,7 +5,10 @@
 
 #include <cstring>
 
+#include <stdexcept>
+
 #include "engine/simulation.hpp"
+#include "engine/stress.hpp"
 #include "engine/thermo.hpp"
 
 namespace densa {
@@ -47,6 +50,31 @@ TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalTrajectories) {
   EXPECT_TRUE(bitwise_equal(one.velocity, two.velocity));
   EXPECT_TRUE(bitwise_equal(one.omega, two.omega));
   EXPECT_EQ(one.eta_r, two.eta_r);
+}
+
+// The run loop records the per-pair detail only on observed steps: that must not change the
+// dynamics, and the detail it does record must equal the always-on detail.
+TEST(Determinism, PairDetailOnlyOnObservedStepsGivesTheSameRun) {
+  omp_set_num_threads(2);
+  engine::Simulation always(small_active_system());
+  engine::Simulation sometimes(small_active_system());
+  for (int step = 1; step <= 600; ++step) {
+    always.step();
+    sometimes.set_pair_detail(step % 200 == 0);
+    sometimes.step();
+    if (step % 200 == 0) {
+      EXPECT_EQ(engine::compute_thermo(always).eta_r, engine::compute_thermo(sometimes).eta_r);
+      EXPECT_TRUE(bitwise_equal(always.forces().pair_forces().hydro,
+                                sometimes.forces().pair_forces().hydro));
+    }
+  }
+  EXPECT_TRUE(bitwise_equal(always.particles().position, sometimes.particles().position));
+  EXPECT_TRUE(bitwise_equal(always.particles().velocity, sometimes.particles().velocity));
+  EXPECT_TRUE(bitwise_equal(always.particles().omega, sometimes.particles().omega));
+  // Reading the stress of a step that did not record the detail is a programming error.
+  sometimes.set_pair_detail(false);
+  sometimes.step();
+  EXPECT_THROW(engine::compute_stress(sometimes), std::logic_error);
 }
 
 TEST(Determinism, PackingIsReproducibleFromTheSeed) {

@@ -20,9 +20,7 @@ TEST(Lubrication, SqueezeForceMatchesTwoSphereTheory) {
   const auto g = engine::pair_geometry(r, ai, aj);
   const Vec3 du{-0.3, 0.0, 0.0};  // approaching along n
   engine::LubricationForce f;
-  ASSERT_TRUE(engine::lubrication_force(m, g, du,
-                                        engine::lubrication_squeeze_prefactor(eta, ai, aj),
-                                        engine::lubrication_shear_prefactor(eta, ai, aj), f));
+  ASSERT_TRUE(engine::lubrication_force(engine::pair_constants(ai, aj, m), g, du, f));
   const double xa = 6 * M_PI * eta * ai * ai * aj * aj / ((ai + aj) * (ai + aj) * h);
   EXPECT_NEAR(f.squeeze.x, xa * 0.3, 1e-12 * xa);  // repulsive: pushes i (at +x) away
   EXPECT_DOUBLE_EQ(f.shear.x, 0.0);
@@ -33,9 +31,7 @@ TEST(Lubrication, ShearForceHasLogarithmicResistance) {
   engine::LubricationModel m{eta, 0.5, 1e-3};
   const auto g = engine::pair_geometry(Vec3{2 * a + h, 0, 0}, a, a);
   engine::LubricationForce f;
-  ASSERT_TRUE(engine::lubrication_force(m, g, Vec3{0, 0.2, 0},
-                                        engine::lubrication_squeeze_prefactor(eta, a, a),
-                                        engine::lubrication_shear_prefactor(eta, a, a), f));
+  ASSERT_TRUE(engine::lubrication_force(engine::pair_constants(a, a, m), g, Vec3{0, 0.2, 0}, f));
   // beta = 1: 4 * 1 * (2 + 1 + 2) / (15 * 8) = 1/6
   const double ya = 6 * M_PI * eta * a / 6.0 * std::log(a / h);
   EXPECT_NEAR(f.shear.y, -ya * 0.2, 1e-12);
@@ -52,20 +48,25 @@ TEST(Lubrication, ShearPrefactorIsSymmetricInTheTwoRadii) {
 TEST(Lubrication, CutoffAndRegularisation) {
   const double eta = 0.1, a = 1.0;
   engine::LubricationModel m{eta, 0.5, 1e-3};
+  const auto c = engine::pair_constants(a, a, m);
   const double sq = engine::lubrication_squeeze_prefactor(eta, a, a);
-  const double sh = engine::lubrication_shear_prefactor(eta, a, a);
   engine::LubricationForce f;
   // Beyond h_cut a' = 0.5: nothing.
-  EXPECT_FALSE(engine::lubrication_force(m, engine::pair_geometry(Vec3{2.51, 0, 0}, a, a),
-                                         Vec3{-1, 0, 0}, sq, sh, f));
+  EXPECT_FALSE(engine::lubrication_force(c, engine::pair_geometry(Vec3{2.51, 0, 0}, a, a),
+                                         Vec3{-1, 0, 0}, f));
   // Touching or overlapping: the gap is floored at h_min a', so the force is finite and equal.
   engine::LubricationForce f1, f2;
-  ASSERT_TRUE(engine::lubrication_force(m, engine::pair_geometry(Vec3{2.0 - 1e-2, 0, 0}, a, a),
-                                        Vec3{-1, 0, 0}, sq, sh, f1));
-  ASSERT_TRUE(engine::lubrication_force(m, engine::pair_geometry(Vec3{2.0 + 1e-4, 0, 0}, a, a),
-                                        Vec3{-1, 0, 0}, sq, sh, f2));
+  ASSERT_TRUE(engine::lubrication_force(c, engine::pair_geometry(Vec3{2.0 - 1e-2, 0, 0}, a, a),
+                                        Vec3{-1, 0, 0}, f1));
+  ASSERT_TRUE(engine::lubrication_force(c, engine::pair_geometry(Vec3{2.0 + 1e-4, 0, 0}, a, a),
+                                        Vec3{-1, 0, 0}, f2));
   EXPECT_NEAR(f1.squeeze.x, sq / 1e-3, 1e-9 * sq / 1e-3);
   EXPECT_NEAR(f1.squeeze.x, f2.squeeze.x, 1e-9 * f1.squeeze.x);
+  // Just above the floor the kernel takes the general branch: continuous with the floor value.
+  engine::LubricationForce f3;
+  ASSERT_TRUE(engine::lubrication_force(
+      c, engine::pair_geometry(Vec3{2.0 + 1e-3 * (1 + 1e-12), 0, 0}, a, a), Vec3{-1, 0, 0}, f3));
+  EXPECT_NEAR(f3.squeeze.x, f1.squeeze.x, 1e-9 * f1.squeeze.x);
 }
 
 // Random pair geometry and velocities.
@@ -98,9 +99,7 @@ TEST(Lubrication, ConservesMomentumAndAngularMomentum) {
     const auto g = engine::pair_geometry(q.ri - q.rj, q.ai, q.aj);
     const Vec3 du = engine::surface_velocity_difference(g, q.ui - q.uj, q.wi, q.wj);
     engine::LubricationForce f;
-    ASSERT_TRUE(engine::lubrication_force(m, g, du,
-                                          engine::lubrication_squeeze_prefactor(0.1, q.ai, q.aj),
-                                          engine::lubrication_shear_prefactor(0.1, q.ai, q.aj), f));
+    ASSERT_TRUE(engine::lubrication_force(engine::pair_constants(q.ai, q.aj, m), g, du, f));
     const Vec3 F = f.squeeze + f.shear;  // on i; -F on j
     const Vec3 Ti = -g.arm_i * cross(g.n, f.shear), Tj = -g.arm_j * cross(g.n, f.shear);
     const Vec3 L = cross(q.ri, F) + cross(q.rj, -F) + Ti + Tj;
@@ -120,8 +119,7 @@ TEST(Lubrication, RigidBodyMotionOfThePairGivesNoForce) {
     const Vec3 du = engine::surface_velocity_difference(g, q.ui - q.uj, W, W);
     EXPECT_LT(norm(du), 1e-13);
     engine::LubricationForce f;
-    engine::lubrication_force(m, g, du, engine::lubrication_squeeze_prefactor(0.1, q.ai, q.aj),
-                              engine::lubrication_shear_prefactor(0.1, q.ai, q.aj), f);
+    engine::lubrication_force(engine::pair_constants(q.ai, q.aj, m), g, du, f);
     EXPECT_LT(norm(f.squeeze + f.shear), 1e-10);
   }
 }
@@ -134,8 +132,7 @@ TEST(Lubrication, DissipatesEnergyForEveryPair) {
     const auto g = engine::pair_geometry(q.ri - q.rj, q.ai, q.aj);
     const Vec3 du = engine::surface_velocity_difference(g, q.ui - q.uj, q.wi, q.wj);
     engine::LubricationForce f;
-    engine::lubrication_force(m, g, du, engine::lubrication_squeeze_prefactor(0.1, q.ai, q.aj),
-                              engine::lubrication_shear_prefactor(0.1, q.ai, q.aj), f);
+    engine::lubrication_force(engine::pair_constants(q.ai, q.aj, m), g, du, f);
     const Vec3 F = f.squeeze + f.shear;
     const Vec3 Ti = -g.arm_i * cross(g.n, f.shear), Tj = -g.arm_j * cross(g.n, f.shear);
     // Power of the pair forces and torques on the two bodies.

@@ -54,9 +54,9 @@ void repair_header(std::string& file) {
 }
 
 const std::filesystem::path& scratch_file() {
-  static const std::filesystem::path f = std::filesystem::temp_directory_path() /
-                                         ("densa_checkpoint_fuzz_" + std::to_string(::getpid()) +
-                                          ".bin");
+  static const std::filesystem::path f =
+      std::filesystem::temp_directory_path() /
+      ("densa_checkpoint_fuzz_" + std::to_string(::getpid()) + ".bin");
   return f;
 }
 

@@ -17,9 +17,9 @@ namespace densa::io {
 namespace {
 
 // The types vtkXMLDataElement accepts (VTK 9.1's own list in its error message).
-constexpr std::array<std::string_view, 12> kTypes = {
-    "Int8",  "Int16",  "Int32",  "Int64",   "UInt8",   "UInt16",
-    "UInt32", "UInt64", "Float32", "Float64", "String", "Bit"};
+constexpr std::array<std::string_view, 12> kTypes = {"Int8",    "Int16",   "Int32",  "Int64",
+                                                     "UInt8",   "UInt16",  "UInt32", "UInt64",
+                                                     "Float32", "Float64", "String", "Bit"};
 constexpr double kMaxCount = 268435456.0;  // 2^28 points, cells, tuples or components
 constexpr std::uint64_t kMaxBlock = 1ULL << 30;
 
@@ -36,8 +36,8 @@ std::vector<Attribute> attributes(std::string_view xml) {
     std::size_t end = at;
     while (end > 0 && (xml[end - 1] == ' ' || xml[end - 1] == '\t')) --end;
     std::size_t begin = end;
-    while (begin > 0 && xml[begin - 1] != ' ' && xml[begin - 1] != '\t' &&
-           xml[begin - 1] != '\n' && xml[begin - 1] != '\r' && xml[begin - 1] != '<')
+    while (begin > 0 && xml[begin - 1] != ' ' && xml[begin - 1] != '\t' && xml[begin - 1] != '\n' &&
+           xml[begin - 1] != '\r' && xml[begin - 1] != '<')
       --begin;
     std::size_t q = at + 1;
     while (q < xml.size() && (xml[q] == ' ' || xml[q] == '\t')) ++q;
@@ -90,8 +90,8 @@ void screen_vtu(std::string_view file, const std::string& source) {
   // Every element is a known structural one or a typed array: VTK takes any child of
   // FieldData/PointData/CellData as an array and dereferences a null one if it has no type.
   constexpr std::array<std::string_view, 12> kStructure = {
-      "VTKFile", "UnstructuredGrid", "FieldData", "Piece",          "PointData", "CellData",
-      "Points",  "Cells",            "Collection", "InformationKey", "Value",     "DataSet"};
+      "VTKFile", "UnstructuredGrid", "FieldData",      "Piece", "PointData", "CellData", "Points",
+      "Cells",   "Collection",       "InformationKey", "Value", "DataSet"};
   for (std::size_t at = 0; (at = xml.find('<', at)) != std::string_view::npos; ++at) {
     if (at + 1 >= xml.size() || xml[at + 1] == '/' || xml[at + 1] == '?' || xml[at + 1] == '!')
       continue;

@@ -57,8 +57,8 @@ TEST(FuzzRegression, AbsurdForcesRatesAndRunLengthsAreInputErrors) {
   p.active.fraction = 0.3;
   p.active.force = 1.0;
   EXPECT_NO_THROW(engine::Simulation::validate(p));
-  for (const char* set : {"active.force=1e300", "contact.kn=1e300", "shear.rate=1e200",
-                          "shear.strain=1e300"}) {
+  for (const char* set :
+       {"active.force=1e300", "contact.kn=1e300", "shear.rate=1e200", "shear.strain=1e300"}) {
     engine::Parameters q = io::parse_config("", "t", {"active.fraction=0.3", set});
     EXPECT_THROW(engine::Simulation::validate(q), InputError) << set;
   }
@@ -211,8 +211,8 @@ TEST(FuzzRegression, VtuDeclaringZeroByteBlocksIsRefusedBeforeVtkSeesIt) {
 }
 
 TEST(FuzzRegression, VtuScreenAcceptsWhatDensaWrites) {
-  for (const char* f : {"contacts_zlib.vtu", "particles_zlib.vtu", "box_zlib.vtu",
-                        "contacts_ascii.vtu"})
+  for (const char* f :
+       {"contacts_zlib.vtu", "particles_zlib.vtu", "box_zlib.vtu", "contacts_ascii.vtu"})
     EXPECT_NO_THROW(io::screen_vtu(slurp(corpus(f)), f)) << f;
 }
 

@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "engine/errors.hpp"
 #include "engine/pair_kernels.hpp"
 #include "tests/test_helpers.hpp"
 
@@ -176,6 +177,69 @@ TEST(Contact, ConservesAngularMomentumAndDissipatesWhileSliding) {
     // Sliding friction opposes the slip: the tangential power is negative.
     EXPECT_LE(dot(f.tangential, du), 1e-12);
   }
+}
+
+}  // namespace
+}  // namespace densa
+
+namespace densa {
+namespace {
+
+// The contact part of a pair's force is not stored: the stress and the frames recompute it from
+// the positions and the updated spring (ForceCompute::contact_forces). It must be the force the
+// step applied, to the bit.
+TEST(Contact, RecomputedContactForceIsTheForceTheStepApplied) {
+  engine::Parameters p;
+  p.shear.rate = 0.05;
+  p.lubrication.enabled = false;  // the pair force is then the contact force alone
+  p.contact.friction = 0.5;
+  p.run.dt = 1e-3;
+  p.run.force = true;
+  const double L = 12.0;
+  std::vector<testing_support::Sphere> s;
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> jitter(-0.003, 0.003), speed(-0.05, 0.05);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int c = 0; c < 3; ++c) {
+        testing_support::Sphere q;
+        q.radius = (a + b + c) % 2 ? 1.4 : 1.0;
+        // Neighbours along the axes are a small and a large sphere 0.01 into each other.
+        q.position = {2.39 * a + 1.5 + jitter(rng), 2.39 * b + 1.5 + jitter(rng),
+                      2.39 * c + 1.5 + jitter(rng)};
+        q.velocity = {speed(rng), speed(rng), speed(rng)};
+        s.push_back(q);
+      }
+  auto sim = testing_support::make_sim(p, s, L);
+  int contacts = 0;
+  for (int step = 0; step < 200; ++step) {
+    sim->step();
+    const auto& pf = sim->forces().pair_forces();
+    for (std::size_t k = 0; k < sim->pairs().size(); ++k) {
+      if (!(pf.state[k] & engine::kPairContact)) continue;
+      ++contacts;
+      const auto c = sim->forces().contact_forces(sim->particles(), sim->pairs(), sim->box(), k);
+      const Vec3 f = c.normal + c.tangential;
+      ASSERT_EQ(f.x, pf.sum[k].force.x);
+      ASSERT_EQ(f.y, pf.sum[k].force.y);
+      ASSERT_EQ(f.z, pf.sum[k].force.z);
+    }
+  }
+  EXPECT_GT(contacts, 1000);
+}
+
+// The pair constants come from a 2x2 table by size class: a third radius is refused, naming
+// the class, instead of being given another class's constants.
+TEST(Contact, ThreeRadiiAreRefusedByTheSizeClassTable) {
+  engine::Parameters p;
+  p.run.force = true;
+  std::vector<testing_support::Sphere> s(3);
+  s[0].position = {2, 2, 2};
+  s[1].position = {6, 2, 2};
+  s[2].position = {2, 6, 2};
+  s[1].radius = 1.2;
+  s[2].radius = 1.4;  // both larger than a_min: both get size class 1
+  EXPECT_THROW(testing_support::make_sim(p, s, 12.0), InputError);
 }
 
 }  // namespace

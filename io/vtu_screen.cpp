@@ -136,6 +136,9 @@ void screen_vtu(std::string_view file, const std::string& source) {
     if (block > kMaxBlock || last > kMaxBlock)
       refuse("an appended array declares a block larger than 1 GiB");
     if (first > 0 && block == 0) refuse("an appended array declares blocks of 0 bytes");
+    // An empty array is [0, block size, 0]; no blocks but a last block of data makes VTK read
+    // a block table that is not there (SIGSEGV in vtkXMLDataParser::ReadBlock).
+    if (first == 0 && last != 0) refuse("an appended array declares data but no blocks");
     for (std::uint64_t b = 0; b < first; ++b) {
       std::uint64_t size = 0;
       if (!read_word(at + (3 + b) * word, size) || size > bytes)

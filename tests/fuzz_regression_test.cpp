@@ -151,7 +151,7 @@ TEST_F(CheckpointFuzzRegression, PositionOutsideTheBoxIsRefused) {
 }
 
 // --- .vtu (fuzz/vtu_fuzzer.cpp) ----------------------------------------------------------------
-// All three crashes are in VTK 9.1's vtkXMLUnstructuredGridReader, which trusts the file;
+// All these crashes are in VTK 9.1's vtkXMLUnstructuredGridReader, which trusts the file;
 // io::read_vtu (used by `densa render` and `densa analyze`) runs io::screen_vtu first.
 
 fs::path corpus(const char* name) { return fs::path(DENSA_SOURCE_DIR) / "fuzz/corpus/vtu" / name; }
@@ -210,9 +210,21 @@ TEST(FuzzRegression, VtuDeclaringZeroByteBlocksIsRefusedBeforeVtkSeesIt) {
   }
 }
 
+// vtu crash-4f5567cd (second session's CI fuzz run): the Strain array's zlib header says 0
+// blocks but a last block of 8 bytes; VTK reads the missing block table (SIGSEGV in
+// vtkXMLDataParser::ReadBlock). An empty array's header is [0, block size, 0], still accepted.
+TEST(FuzzRegression, VtuDeclaringDataButNoBlocksIsRefusedBeforeVtkSeesIt) {
+  try {
+    io::screen_vtu(slurp(corpus("crash-4f5567cd-data-but-no-blocks.vtu")), "crash.vtu");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("data but no blocks"), std::string::npos) << e.what();
+  }
+}
+
 TEST(FuzzRegression, VtuScreenAcceptsWhatDensaWrites) {
-  for (const char* f :
-       {"contacts_zlib.vtu", "particles_zlib.vtu", "box_zlib.vtu", "contacts_ascii.vtu"})
+  for (const char* f : {"contacts_zlib.vtu", "particles_zlib.vtu", "box_zlib.vtu",
+                        "contacts_ascii.vtu", "contacts_empty_zlib.vtu"})
     EXPECT_NO_THROW(io::screen_vtu(slurp(corpus(f)), f)) << f;
 }
 
@@ -224,7 +236,7 @@ TEST(FuzzRegression, RenderRefusesTheVtuCrashInputs) {
   for (const char* f :
        {"crash-32437dd9-unknown-array-type.vtu", "crash-d91e3bf1-huge-block-size.vtu",
         "crash-efd2e0e7-zero-block-size.vtu", "crash-ca5acf77-array-without-type.vtu",
-        "crash-1c4e7857-unknown-element.vtu"}) {
+        "crash-1c4e7857-unknown-element.vtu", "crash-4f5567cd-data-but-no-blocks.vtu"}) {
     fs::copy_file(corpus(f), dir / "contacts_000000.vtu", fs::copy_options::overwrite_existing);
     EXPECT_THROW(render::load_scene(dir / "contacts_000000.vtu"), InputError) << f;
   }

@@ -92,15 +92,27 @@ void screen_vtu(std::string_view file, const std::string& source) {
   constexpr std::array<std::string_view, 12> kStructure = {
       "VTKFile", "UnstructuredGrid", "FieldData",      "Piece", "PointData", "CellData", "Points",
       "Cells",   "Collection",       "InformationKey", "Value", "DataSet"};
+  // Two arrays of one name in a section: VTK 9.1 creates the first and dereferences a null
+  // pointer for the second (vtkXMLUnstructuredGridReader::ReadArrayForCells).
+  std::vector<std::string_view> section_names;
   for (std::size_t at = 0; (at = xml.find('<', at)) != std::string_view::npos; ++at) {
     if (at + 1 >= xml.size() || xml[at + 1] == '/' || xml[at + 1] == '?' || xml[at + 1] == '!')
       continue;
     std::string_view name = xml.substr(at + 1);
     name = name.substr(0, name.find_first_of(" \t\r\n/>"));
-    if (std::find(kStructure.begin(), kStructure.end(), name) != kStructure.end()) continue;
+    if (std::find(kStructure.begin(), kStructure.end(), name) != kStructure.end()) {
+      section_names.clear();
+      continue;
+    }
     if (name != "DataArray" && name != "Array")
       refuse(fmt::format("unexpected element <{}>", name.substr(0, 40)));
     if (std::find(typed.begin(), typed.end(), at) == typed.end()) refuse("an array has no type");
+    for (const auto& a : attrs) {
+      if (a.element != at || a.name != "Name") continue;
+      if (std::find(section_names.begin(), section_names.end(), a.value) != section_names.end())
+        refuse(fmt::format("two arrays named \"{}\" in one section", a.value.substr(0, 40)));
+      section_names.push_back(a.value);
+    }
   }
   if (appended == std::string_view::npos) return;
   const std::size_t underscore = file.find('_', appended);

@@ -222,6 +222,19 @@ TEST(FuzzRegression, VtuDeclaringDataButNoBlocksIsRefusedBeforeVtkSeesIt) {
   }
 }
 
+// vtu crash-11de5280 (second session, local fuzz run of the fix above): CellData with two
+// arrays named "force_magnhtude": VTK creates one and dereferences a null pointer for the other
+// in vtkXMLUnstructuredGridReader::ReadArrayForCells (SIGSEGV).
+TEST(FuzzRegression, VtuWithTwoArraysOfOneNameIsRefusedBeforeVtkSeesIt) {
+  try {
+    io::screen_vtu(slurp(corpus("crash-11de5280-duplicate-array-name.vtu")), "crash.vtu");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("two arrays named \"force_magnhtude\""), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(FuzzRegression, VtuScreenAcceptsWhatDensaWrites) {
   for (const char* f : {"contacts_zlib.vtu", "particles_zlib.vtu", "box_zlib.vtu",
                         "contacts_ascii.vtu", "contacts_empty_zlib.vtu"})
@@ -236,7 +249,8 @@ TEST(FuzzRegression, RenderRefusesTheVtuCrashInputs) {
   for (const char* f :
        {"crash-32437dd9-unknown-array-type.vtu", "crash-d91e3bf1-huge-block-size.vtu",
         "crash-efd2e0e7-zero-block-size.vtu", "crash-ca5acf77-array-without-type.vtu",
-        "crash-1c4e7857-unknown-element.vtu", "crash-4f5567cd-data-but-no-blocks.vtu"}) {
+        "crash-1c4e7857-unknown-element.vtu", "crash-4f5567cd-data-but-no-blocks.vtu",
+        "crash-11de5280-duplicate-array-name.vtu"}) {
     fs::copy_file(corpus(f), dir / "contacts_000000.vtu", fs::copy_options::overwrite_existing);
     EXPECT_THROW(render::load_scene(dir / "contacts_000000.vtu"), InputError) << f;
   }

@@ -10,7 +10,9 @@
 
 namespace densa::io {
 
-// Throws densa::InputError naming the file if it is missing, not VTK XML, or unreadable.
+// Throws densa::InputError naming the file if it is missing, not VTK XML, or unreadable. The
+// file is screened (io/vtu_screen.hpp) and then parsed once in a forked probe process first, so
+// that an input on which VTK 9.1's reader crashes is refused instead of taking densa down.
 vtkSmartPointer<vtkUnstructuredGrid> read_vtu(const std::filesystem::path& file);
 
 // The first value of a field-data array (TimeValue, BoxLength, BoxOffset...), if present.

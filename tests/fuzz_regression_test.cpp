@@ -15,6 +15,7 @@
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
+#include "io/vtu_reader.hpp"
 #include "io/vtu_screen.hpp"
 #include "render/load_scene.hpp"
 
@@ -235,6 +236,29 @@ TEST(FuzzRegression, VtuWithTwoArraysOfOneNameIsRefusedBeforeVtkSeesIt) {
   }
 }
 
+// vtu crash-1b8f3dba (second session, local fuzz run): passes the screen, then VTK's
+// vtkXMLDataParser::ReadCompressionHeader throws std::length_error from inside the parser and
+// the process aborts (std::terminate). Caught by the probe process of io::read_vtu.
+TEST(FuzzRegression, VtuThatCrashesVtkPastTheScreenIsRefusedByTheProbe) {
+  const fs::path dir = fs::temp_directory_path() / fmt::format("densa_vtu_probe_{}", ::getpid());
+  fs::create_directories(dir);
+  const fs::path f = dir / "contacts_000000.vtu";
+  fs::copy_file(corpus("crash-1b8f3dba-compression-header-length-error.vtu"), f,
+                fs::copy_options::overwrite_existing);
+  EXPECT_NO_THROW(io::screen_vtu(slurp(f), f.string()));  // the screen does not see it
+  try {
+    io::read_vtu(f);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("VTK's reader crashes on it"), std::string::npos)
+        << e.what();
+  }
+  // A good file still reads (the probe lets it through).
+  fs::copy_file(corpus("contacts_zlib.vtu"), f, fs::copy_options::overwrite_existing);
+  EXPECT_NO_THROW(io::read_vtu(f));
+  fs::remove_all(dir);
+}
+
 TEST(FuzzRegression, VtuScreenAcceptsWhatDensaWrites) {
   for (const char* f : {"contacts_zlib.vtu", "particles_zlib.vtu", "box_zlib.vtu",
                         "contacts_ascii.vtu", "contacts_empty_zlib.vtu"})
@@ -250,7 +274,8 @@ TEST(FuzzRegression, RenderRefusesTheVtuCrashInputs) {
        {"crash-32437dd9-unknown-array-type.vtu", "crash-d91e3bf1-huge-block-size.vtu",
         "crash-efd2e0e7-zero-block-size.vtu", "crash-ca5acf77-array-without-type.vtu",
         "crash-1c4e7857-unknown-element.vtu", "crash-4f5567cd-data-but-no-blocks.vtu",
-        "crash-11de5280-duplicate-array-name.vtu"}) {
+        "crash-11de5280-duplicate-array-name.vtu",
+        "crash-1b8f3dba-compression-header-length-error.vtu"}) {
     fs::copy_file(corpus(f), dir / "contacts_000000.vtu", fs::copy_options::overwrite_existing);
     EXPECT_THROW(render::load_scene(dir / "contacts_000000.vtu"), InputError) << f;
   }

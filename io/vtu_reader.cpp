@@ -59,6 +59,14 @@ void require_readable(const fs::path& file) {
   screen_vtu(text, file.string());
 }
 
+// Runs `reader` on `file` with its errors going to `errors` instead of stderr.
+void parse(vtkXMLUnstructuredGridReader* reader, ErrorCapture* errors, const fs::path& file) {
+  reader->AddObserver(vtkCommand::ErrorEvent, errors);
+  reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
+  reader->SetFileName(file.c_str());
+  reader->Update();
+}
+
 // VTK 9.1's XML reader trusts the file: the fuzzers keep finding inputs that pass every check
 // of io/vtu_screen and still crash it (null dereferences, std::terminate from inside the
 // parser; docs/reliability.md). So the file is parsed first in a forked child with no output;
@@ -77,10 +85,7 @@ bool parses_in_a_probe(const fs::path& file, std::chrono::seconds limit) {
     }
     vtkNew<vtkXMLUnstructuredGridReader> reader;
     vtkNew<ErrorCapture> errors;
-    reader->AddObserver(vtkCommand::ErrorEvent, errors);
-    reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
-    reader->SetFileName(file.c_str());
-    reader->Update();
+    parse(reader, errors, file);
     _exit(0);  // no destructors, no atexit handlers of the parent's state
   }
   const auto deadline = std::chrono::steady_clock::now() + limit;
@@ -107,10 +112,7 @@ vtkSmartPointer<vtkUnstructuredGrid> read_vtu(const fs::path& file) {
                      ": VTK's reader crashes on it (damaged or not written by densa or ParaView)");
   vtkNew<vtkXMLUnstructuredGridReader> reader;
   vtkNew<ErrorCapture> errors;
-  reader->AddObserver(vtkCommand::ErrorEvent, errors);
-  reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
-  reader->SetFileName(file.c_str());
-  reader->Update();
+  parse(reader, errors, file);
   vtkUnstructuredGrid* grid = reader->GetOutput();
   if (errors->failed || !grid) {
     std::string why = errors->message;

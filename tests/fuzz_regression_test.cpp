@@ -153,43 +153,37 @@ TEST_F(CheckpointFuzzRegression, PositionOutsideTheBoxIsRefused) {
 
 // --- .vtu (fuzz/vtu_fuzzer.cpp) ----------------------------------------------------------------
 // All these crashes are in VTK 9.1's vtkXMLUnstructuredGridReader, which trusts the file;
-// io::read_vtu (used by `densa render` and `densa analyze`) runs io::screen_vtu first.
+// io::read_vtu (used by `densa render` and `densa analyze`) runs io::screen_vtu first, then
+// parses the file in a forked probe process (for the crashes the screen cannot see).
 
 fs::path corpus(const char* name) { return fs::path(DENSA_SOURCE_DIR) / "fuzz/corpus/vtu" / name; }
+
+// The screen refuses the corpus file `name` with an InputError whose message holds `reason`.
+void expect_screen_refuses(const char* name, const std::string& reason) {
+  try {
+    io::screen_vtu(slurp(corpus(name)), "crash.vtu");
+    ADD_FAILURE() << "accepted " << name;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+  }
+}
 
 // vtu crash-32437dd9: a FieldData DataArray of type "Float28": vtkXMLReader::
 // ReadXMLInformation dereferences the null array it could not create (SIGSEGV, also without
 // sanitizers).
 TEST(FuzzRegression, VtuWithAnUnknownArrayTypeIsRefusedBeforeVtkSeesIt) {
-  try {
-    io::screen_vtu(slurp(corpus("crash-32437dd9-unknown-array-type.vtu")), "crash.vtu");
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown array type \"Float28\""), std::string::npos)
-        << e.what();
-  }
+  expect_screen_refuses("crash-32437dd9-unknown-array-type.vtu", "unknown array type \"Float28\"");
 }
 
 // vtu crash-ca5acf77: the same null dereference for a DataArray without a type attribute.
 TEST(FuzzRegression, VtuArrayWithoutATypeIsRefusedBeforeVtkSeesIt) {
-  try {
-    io::screen_vtu(slurp(corpus("crash-ca5acf77-array-without-type.vtu")), "crash.vtu");
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("an array has no type"), std::string::npos) << e.what();
-  }
+  expect_screen_refuses("crash-ca5acf77-array-without-type.vtu", "an array has no type");
 }
 
 // vtu crash-1c4e7857: a FieldData child misspelt <DataArr ...>: VTK takes it as an untyped
 // array, the same null dereference.
 TEST(FuzzRegression, VtuWithAnUnknownElementIsRefusedBeforeVtkSeesIt) {
-  try {
-    io::screen_vtu(slurp(corpus("crash-1c4e7857-unknown-element.vtu")), "crash.vtu");
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("unexpected element <DataArr>"), std::string::npos)
-        << e.what();
-  }
+  expect_screen_refuses("crash-1c4e7857-unknown-element.vtu", "unexpected element <DataArr>");
 }
 
 // vtu crash-d91e3bf1: an appended zlib header declaring a 270 GB compressed block: VTK
@@ -203,37 +197,22 @@ TEST(FuzzRegression, VtuDeclaringAHugeBlockIsRefusedBeforeVtkSeesIt) {
 // and sees a block size of 0: integer division by zero in vtkXMLDataParser::
 // ReadCompressedData (SIGFPE, also without sanitizers).
 TEST(FuzzRegression, VtuDeclaringZeroByteBlocksIsRefusedBeforeVtkSeesIt) {
-  try {
-    io::screen_vtu(slurp(corpus("crash-efd2e0e7-zero-block-size.vtu")), "crash.vtu");
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("blocks of 0 bytes"), std::string::npos) << e.what();
-  }
+  expect_screen_refuses("crash-efd2e0e7-zero-block-size.vtu", "blocks of 0 bytes");
 }
 
 // vtu crash-4f5567cd (second session's CI fuzz run): the Strain array's zlib header says 0
 // blocks but a last block of 8 bytes; VTK reads the missing block table (SIGSEGV in
 // vtkXMLDataParser::ReadBlock). An empty array's header is [0, block size, 0], still accepted.
 TEST(FuzzRegression, VtuDeclaringDataButNoBlocksIsRefusedBeforeVtkSeesIt) {
-  try {
-    io::screen_vtu(slurp(corpus("crash-4f5567cd-data-but-no-blocks.vtu")), "crash.vtu");
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("data but no blocks"), std::string::npos) << e.what();
-  }
+  expect_screen_refuses("crash-4f5567cd-data-but-no-blocks.vtu", "data but no blocks");
 }
 
 // vtu crash-11de5280 (second session, local fuzz run of the fix above): CellData with two
 // arrays named "force_magnhtude": VTK creates one and dereferences a null pointer for the other
 // in vtkXMLUnstructuredGridReader::ReadArrayForCells (SIGSEGV).
 TEST(FuzzRegression, VtuWithTwoArraysOfOneNameIsRefusedBeforeVtkSeesIt) {
-  try {
-    io::screen_vtu(slurp(corpus("crash-11de5280-duplicate-array-name.vtu")), "crash.vtu");
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("two arrays named \"force_magnhtude\""), std::string::npos)
-        << e.what();
-  }
+  expect_screen_refuses("crash-11de5280-duplicate-array-name.vtu",
+                        "two arrays named \"force_magnhtude\"");
 }
 
 // vtu crash-1b8f3dba (second session, local fuzz run): passes the screen, then VTK's

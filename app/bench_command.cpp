@@ -9,8 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "engine/errors.hpp"
 #include "engine/pair_forces.hpp"
 #include "engine/simulation.hpp"
+#include "io/checkpoint.hpp"
 #include "io/config.hpp"
 
 namespace densa::app {
@@ -45,6 +47,11 @@ engine::Parameters case_params(const std::string& name, const std::vector<std::s
   }
   for (const auto& o : overrides) io::apply_override(p, o);
   return p;
+}
+
+// A case ending in .bin is a checkpoint (densa run writes one): its state, without packing.
+bool is_checkpoint_case(const std::string& name) {
+  return name.size() > 4 && name.compare(name.size() - 4, 4, ".bin") == 0;
 }
 
 double peak_rss_mib() {
@@ -106,10 +113,19 @@ int run_bench(const BenchArgs& args) {
       "case", "N", "phi", "thr", "steps/s", "part-steps/s", "cpu-s/strain", "pair-eval/s",
       "RSS MiB", "neigh%", "pair%", "reduce%", "integ%");
   for (const auto& c : args.cases) {
-    const engine::Parameters p = case_params(c, args.overrides);
-    engine::Simulation::validate(p);
-    // One packing per case; each thread count continues the same run.
-    engine::Simulation sim(p);
+    // One packing per case (or a checkpoint's state); each thread count continues the same run.
+    std::unique_ptr<engine::Simulation> owned;
+    if (is_checkpoint_case(c)) {
+      if (!args.overrides.empty())
+        throw InputError(fmt::format("--set cannot change the physics of checkpoint case {}", c));
+      owned = io::read_checkpoint(c).sim;
+    } else {
+      const engine::Parameters p = case_params(c, args.overrides);
+      engine::Simulation::validate(p);
+      owned = std::make_unique<engine::Simulation>(p);
+    }
+    engine::Simulation& sim = *owned;
+    const engine::Parameters& p = sim.params();
     for (int t : args.threads) {
       const auto j = bench_one(c, sim, t, args);
       const double s = j["seconds"].get<double>();
@@ -137,7 +153,8 @@ void register_bench_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<BenchArgs>();
   auto* cmd = app.add_subcommand("bench", "whole-run benchmark: particle-steps per second");
   cmd->add_option("cases", args->cases,
-                  "built-in cases 'contact' and 'full' (N = 1000, phi = 0.56) or config files");
+                  "built-in cases 'contact' and 'full' (N = 1000, phi = 0.56), config files, or "
+                  "checkpoint files (*.bin: their state, no packing)");
   cmd->add_option("--set", args->overrides, "override a key in every case (e.g. system.n=10000)");
   cmd->add_option("--threads", args->threads, "thread counts to run (default 1 2)");
   cmd->add_option("--steps", args->steps, "timed steps (default 2000)")->check(CLI::PositiveNumber);

@@ -17,15 +17,7 @@ Activity::Activity(const ActiveParams& p, std::uint64_t seed, double shear_rate)
       synchronous_(p.phase == "synchronous"),
       seed_(seed) {}
 
-void Activity::prepare_cache(std::size_t n) const {
-  // One slot per id, filled lazily: threads never share a slot.
-  phase_.assign(n, -1.0);
-  cached_index_.assign(n, std::numeric_limits<std::int64_t>::min());
-  cached_direction_.assign(n, Vec3{});
-}
-
 std::vector<std::uint8_t> Activity::choose_active(std::size_t n) const {
-  prepare_cache(n);
   std::vector<std::uint8_t> active(n, 0);
   const auto count = static_cast<std::size_t>(std::llround(fraction_ * static_cast<double>(n)));
   if (count == 0) return active;
@@ -54,22 +46,20 @@ Vec3 Activity::direction(std::int64_t id, double time) const {
                              static_cast<std::uint64_t>(k));
 }
 
-Vec3 Activity::direction_cached(std::int64_t id, double time) const {
-  const auto i = static_cast<std::size_t>(id);
-  if (i >= cached_index_.size()) return direction(id, time);  // cache not prepared
+Vec3 Activity::direction(std::int64_t id, double time, TumbleClock& clock) const {
   // The same arithmetic as tumble_index(): bitwise the same index, so the same direction.
-  if (phase_[i] < 0.0)
-    phase_[i] = synchronous_
-                    ? 0.0
-                    : counter_uniform(seed_, RngStream::phase, static_cast<std::uint64_t>(id), 0);
+  if (clock.phase < 0.0)
+    clock.phase = synchronous_
+                      ? 0.0
+                      : counter_uniform(seed_, RngStream::phase, static_cast<std::uint64_t>(id), 0);
   const auto k =
-      static_cast<std::int64_t>(std::floor((time - start_time_) / persistence_ + phase_[i]));
-  if (k != cached_index_[i]) {
-    cached_index_[i] = k;
-    cached_direction_[i] = counter_unit_vector(
+      static_cast<std::int64_t>(std::floor((time - start_time_) / persistence_ + clock.phase));
+  if (k != clock.index) {
+    clock.index = k;
+    clock.direction = counter_unit_vector(
         seed_, RngStream::direction, static_cast<std::uint64_t>(id), static_cast<std::uint64_t>(k));
   }
-  return cached_direction_[i];
+  return clock.direction;
 }
 
 }  // namespace densa::engine

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/parameters.hpp"
+#include "engine/tumble_clock.hpp"
 #include "engine/vec3.hpp"
 
 namespace densa::engine {
@@ -29,12 +30,9 @@ class Activity {
   std::int64_t tumble_index(std::int64_t id, double time) const;
   Vec3 direction(std::int64_t id, double time) const;
 
-  // The same direction, remembered per particle until its next tumble (the force loop asks
-  // every step; the direction changes every tau_p). Safe to call concurrently for different
-  // ids; the result is identical to direction().
-  Vec3 direction_cached(std::int64_t id, double time) const;
-  // Sizes the cache for ids 0..n-1 (choose_active does it too).
-  void prepare_cache(std::size_t n) const;
+  // The same direction, remembered in the particle's clock until its next tumble (the force
+  // loop asks every step; the direction changes every tau_p). Bitwise identical to direction().
+  Vec3 direction(std::int64_t id, double time, TumbleClock& clock) const;
 
  private:
   double fraction_ = 0.0;
@@ -43,10 +41,6 @@ class Activity {
   double start_time_ = 0.0;
   bool synchronous_ = false;
   std::uint64_t seed_ = 0;
-  // Per id: the phase p_i, and the last tumble index with its direction.
-  mutable std::vector<double> phase_;
-  mutable std::vector<std::int64_t> cached_index_;
-  mutable std::vector<Vec3> cached_direction_;
 };
 
 }  // namespace densa::engine

@@ -138,6 +138,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
                                  bool detail) {
   const double t0 = omp_get_wtime();
   pair_forces_.resize(pairs.size(), detail);
+  if (p.tumble.size() != p.size()) p.tumble.resize(p.size());  // a store filled field by field
   // Pair constants depend only on the two size classes: a 2x2 table, refreshed when the pair
   // list is rebuilt.
   if (table_build_ != pairs.builds()) {
@@ -204,7 +205,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
       f += drag_coefficient(a) * (box.flow_velocity(p.position[i]) - p.velocity[i]);
       t += rotational_drag_coefficient(a) * (vorticity - p.omega[i]);
       // Activity F_a e_i (SPEC §1 item 4)
-      if (active_on && p.active[i]) f += fa * activity.direction_cached(p.id[i], time);
+      if (active_on && p.active[i]) f += fa * activity.direction(p.id[i], time, p.tumble[i]);
       f += p.external_force[i];
       p.force[i] = f;
       p.torque[i] = t;

@@ -25,6 +25,7 @@ void ParticleStore::resize(std::size_t n) {
   id.resize(n);
   type.resize(n);
   active.resize(n);
+  tumble.resize(n);
 }
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
@@ -41,6 +42,8 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   permute_field(id, order);
   permute_field(type, order);
   permute_field(active, order);
+  tumble.resize(order.size());
+  permute_field(tumble, order);
 }
 
 }  // namespace densa::engine

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/tumble_clock.hpp"
 #include "engine/vec3.hpp"
 
 namespace densa::engine {
@@ -23,6 +24,7 @@ struct ParticleStore {
   std::vector<std::int64_t> id;    // stable id, 0..N-1, survives sorting
   std::vector<std::int32_t> type;  // size class: 0 small, 1 large
   std::vector<std::uint8_t> active;
+  std::vector<TumbleClock> tumble;  // the activity's per-particle cache (derived, not saved)
 
   std::size_t size() const { return position.size(); }
   void resize(std::size_t n);

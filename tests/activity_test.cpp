@@ -4,6 +4,7 @@
 
 #include "engine/activity.hpp"
 #include "engine/counter_rng.hpp"
+#include "engine/particle_store.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {
@@ -67,6 +68,38 @@ TEST(Activity, DirectionChangesExactlyAtTumbleTimes) {
   for (int id = 0; id < 100; ++id)
     differ += rnd.tumble_index(id, 0.25) != rnd.tumble_index(0, 0.25);
   EXPECT_GT(differ, 20);
+}
+
+// The force loop's per-particle clock (engine/tumble_clock.hpp) gives bitwise the direction of
+// the stateless formula at every step, also after the store is sorted and the clocks move with
+// their particles.
+TEST(Activity, TumbleClocksInTheStoreGiveTheStatelessDirections) {
+  engine::ActiveParams a;
+  a.fraction = 1;
+  a.force = 1;
+  a.persistence = 0.3;
+  engine::Activity act(a, 5, 0.0);
+  engine::ParticleStore store;
+  store.resize(40);
+  for (std::size_t k = 0; k < store.size(); ++k) store.id[k] = static_cast<std::int64_t>(k);
+  std::vector<std::uint32_t> reverse(store.size());
+  for (std::size_t k = 0; k < reverse.size(); ++k)
+    reverse[k] = static_cast<std::uint32_t>(reverse.size() - 1 - k);
+  int changes = 0;
+  for (int step = 0; step <= 400; ++step) {
+    const double t = 0.005 * step;
+    if (step == 200) store.permute(reverse);
+    for (std::size_t k = 0; k < store.size(); ++k) {
+      const std::int64_t before = store.tumble[k].index;
+      const Vec3 e = act.direction(store.id[k], t, store.tumble[k]);
+      const Vec3 ref = act.direction(store.id[k], t);
+      ASSERT_EQ(e.x, ref.x);
+      ASSERT_EQ(e.y, ref.y);
+      ASSERT_EQ(e.z, ref.z);
+      changes += step > 0 && store.tumble[k].index != before;
+    }
+  }
+  EXPECT_GT(changes, 40 * 5);  // about 2 / 0.3 tumbles per particle
 }
 
 std::vector<testing_support::Sphere> dilute_lattice(int per_side, double spacing) {

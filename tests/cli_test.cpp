@@ -98,5 +98,29 @@ TEST(Cli, ShortRunWritesThermoSummaryAndCheckpoint) {
   EXPECT_NE(r.output.find("particle-steps/s"), std::string::npos);
 }
 
+// `densa bench` on a checkpoint: the run's own state, no packing; its physics cannot be changed.
+TEST(Cli, BenchRunsFromACheckpointAndRefusesSetOnIt) {
+  const auto dir = scratch("bench_checkpoint");
+  const auto cfg = write_config(dir,
+                                "[system]\nn = 300\nphi = 0.50\n[shear]\nstrain = 0.002\n"
+                                "[output]\nthermo_every = 0.001\n");
+  const auto out = dir / "out";
+  ASSERT_EQ(run_densa("run " + cfg.string() + " --out " + out.string()).code, 0);
+  const auto ckpt = (out / "checkpoint.bin").string();
+  const auto json = dir / "bench.json";
+  const auto r =
+      run_densa("bench " + ckpt + " --threads 1 2 --steps 20 --warmup 2 --json " + json.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string j = testing_support::read_file(json);
+  EXPECT_NE(j.find("\"n\": 300"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"threads\": 2"), std::string::npos) << j;
+  EXPECT_NE(r.output.find("part-steps/s"), std::string::npos) << r.output;
+  const auto bad = run_densa("bench " + ckpt + " --steps 5 --set system.n=1000");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--set"), std::string::npos) << bad.output;
+  const auto missing = run_densa("bench " + (dir / "nothing.bin").string() + " --steps 5");
+  EXPECT_EQ(missing.code, 2) << missing.output;
+}
+
 }  // namespace
 }  // namespace densa

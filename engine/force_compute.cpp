@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/errors.hpp"
@@ -63,8 +64,15 @@ ContactForce ForceCompute::contact_forces(const ParticleStore& p, const PairList
   return spring_forces(contact_, g, pairs.history()[k]);
 }
 
-// The pair loop (SPEC §1 items 2 and 3). Everything it reads repeatedly is a local copy or a
-// raw pointer, so the compiler keeps it in registers across the byte-sized state stores.
+// Pairs per batch of the pair loop: enough independent square roots, divisions and logarithms
+// to hide their latency, few enough for the batch's scratch arrays to stay in registers and L1.
+constexpr std::size_t kPairBatch = 16;
+
+// The pair loop (SPEC §1 items 2 and 3), batch by batch in three stages: images and squared
+// distances; square roots, 1/d and the lubrication resistances (independent across the batch);
+// the forces. The same arithmetic as one pair at a time, so the same bits. Everything it reads
+// repeatedly is a local copy or a raw pointer, so the compiler keeps it in registers across the
+// byte-sized state stores. Thread t takes the t-th of equal contiguous ranges of pairs.
 template <bool kLubrication, bool kDetail>
 void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdwardsBox& box_ref,
                              double dt, double& max_overlap) {
@@ -82,53 +90,82 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
   Vec3* out_hydro = pf.hydro.data();
   const LeesEdwardsBox box = box_ref;
   const ContactModel contact = contact_;
-  PairConstants table[2][2];
+  PairConstants table[4];  // [2 * class_i + class_j]
   for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b) table[a][b] = constants_[a][b];
+    for (int b = 0; b < 2; ++b) table[2 * a + b] = constants_[a][b];
   double worst = 0.0;
 
-#pragma omp for schedule(static) nowait
-  for (std::size_t k = 0; k < npairs; ++k) {
-    const std::uint32_t i = first[k], j = second[k];
-    const PairConstants& c = table[type[i] & 1][type[j] & 1];
-    const PairImage img = box.minimum_image(position[i], position[j]);
-    const double d2 = norm2(img.r);
-    if (!(d2 < c.reach2)) {
-      // Apart: zero forces and the state.
-      out_sum[k] = PairSum{};
-      out_state[k] = kPairApart;
-      if constexpr (kDetail) out_hydro[k] = Vec3{};
-      Vec3& xi = history[k];
-      if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0) xi = Vec3{};
-      continue;
+  const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+  const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  const std::size_t k_begin = npairs * t / nt, k_end = npairs * (t + 1) / nt;
+  Vec3 r[kPairBatch];
+  double d2[kPairBatch], d[kPairBatch], inv_d[kPairBatch], xa[kPairBatch], ya[kPairBatch];
+  int y_image[kPairBatch], cls[kPairBatch];
+  bool lub_on[kPairBatch];
+  for (std::size_t kb = k_begin; kb < k_end; kb += kPairBatch) {
+    const std::size_t m = std::min(kPairBatch, k_end - kb);
+    // 1. images and squared distances
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::uint32_t i = first[kb + q], j = second[kb + q];
+      cls[q] = 2 * (type[i] & 1) + (type[j] & 1);
+      const PairImage img = box.minimum_image(position[i], position[j]);
+      r[q] = img.r;
+      y_image[q] = img.y_image;
+      d2[q] = norm2(img.r);
     }
-    const PairGeometry g = pair_geometry(img.r, d2, c);
-    const Vec3 du_lin = box.velocity_difference(velocity[i], velocity[j], img.y_image);
-    const Vec3 du = surface_velocity_difference(g, du_lin, omega[i], omega[j]);
-    Vec3 f_contact{}, f_hydro{}, f_tangential{};
-    std::uint8_t state = kPairApart;
-    if constexpr (kLubrication) {
-      LubricationForce lub;
-      if (lubrication_force(c, g, du, lub)) {
+    // 2. d, 1/d, lubrication resistances X_A, Y_A (SPEC §1 item 2)
+    for (std::size_t q = 0; q < m; ++q) {
+      const PairConstants& c = table[cls[q]];
+      d[q] = std::sqrt(d2[q]);
+      inv_d[q] = 1.0 / d[q];
+      lub_on[q] = false;
+      xa[q] = ya[q] = 0.0;
+      if constexpr (kLubrication) {
+        if (d2[q] < c.reach2)
+          lub_on[q] = lubrication_resistances(c, d[q] - c.radius_sum, xa[q], ya[q]);
+      }
+    }
+    // 3. forces
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::size_t k = kb + q;
+      const PairConstants& c = table[cls[q]];
+      if (!(d2[q] < c.reach2)) {
+        // Apart: zero forces and the state.
+        out_sum[k] = PairSum{};
+        out_state[k] = kPairApart;
+        if constexpr (kDetail) out_hydro[k] = Vec3{};
+        Vec3& xi = history[k];
+        if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0) xi = Vec3{};
+        continue;
+      }
+      const std::uint32_t i = first[k], j = second[k];
+      const PairGeometry g = pair_geometry(r[q], d[q], inv_d[q], c);
+      const Vec3 du_lin = box.velocity_difference(velocity[i], velocity[j], y_image[q]);
+      const Vec3 du = surface_velocity_difference(g, du_lin, omega[i], omega[j]);
+      Vec3 f_contact{}, f_hydro{}, f_tangential{};
+      std::uint8_t state = kPairApart;
+      if (lub_on[q]) {
+        LubricationForce lub;
+        lubrication_force(g, du, xa[q], ya[q], lub);
         f_hydro = lub.squeeze + lub.shear;
         f_tangential = lub.shear;
         state = kPairLubrication;
       }
+      if (g.h < 0.0) {
+        const ContactForce cf = contact_force(contact, g, du, dt, history[k]);
+        f_contact = cf.normal + cf.tangential;
+        f_tangential += cf.tangential;
+        state = static_cast<std::uint8_t>(kPairContact | (cf.sliding ? kPairSliding : 0));
+        const double ov = -g.h / g.a_min;
+        if (ov > worst) worst = ov;
+      } else {
+        history[k] = Vec3{};  // the contact broke (or never formed): erase the spring
+      }
+      // T_i = -l_i n x F_t = a_i * (-(d/(a_i+a_j)) n x F_t)
+      out_sum[k] = PairSum{f_contact + f_hydro, (-g.arm_scale) * cross(g.n, f_tangential)};
+      out_state[k] = state;
+      if constexpr (kDetail) out_hydro[k] = f_hydro;
     }
-    if (g.h < 0.0) {
-      const ContactForce cf = contact_force(contact, g, du, dt, history[k]);
-      f_contact = cf.normal + cf.tangential;
-      f_tangential += cf.tangential;
-      state = static_cast<std::uint8_t>(kPairContact | (cf.sliding ? kPairSliding : 0));
-      const double ov = -g.h / g.a_min;
-      if (ov > worst) worst = ov;
-    } else {
-      history[k] = Vec3{};  // the contact broke (or never formed): erase the spring
-    }
-    // T_i = -l_i n x F_t = a_i * (-(d/(a_i+a_j)) n x F_t)
-    out_sum[k] = PairSum{f_contact + f_hydro, (-g.arm_scale) * cross(g.n, f_tangential)};
-    out_state[k] = state;
-    if constexpr (kDetail) out_hydro[k] = f_hydro;
   }
   if (worst > max_overlap) max_overlap = worst;
 }

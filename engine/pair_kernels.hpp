@@ -86,17 +86,25 @@ struct PairGeometry {
   double arm_scale = 0.0;           // d / (a_i + a_j): l_i = a_i arm_scale
 };
 
-// The pair loop's geometry: d2 = |r_ij|^2 is already known there.
-inline PairGeometry pair_geometry(const Vec3& r_ij, double d2, const PairConstants& c) {
+// The geometry from d = |r_ij| and 1/d computed beforehand (the pair loop takes the square
+// roots and divisions of a batch of pairs together, off each pair's critical path).
+inline PairGeometry pair_geometry(const Vec3& r_ij, double d, double inv_d,
+                                  const PairConstants& c) {
   PairGeometry g;
-  g.d = std::sqrt(d2);
-  g.n = (1.0 / g.d) * r_ij;
+  g.d = d;
+  g.n = inv_d * r_ij;
   g.h = g.d - c.radius_sum;
   g.a_min = c.a_min;
   g.arm_scale = g.d * c.inv_radius_sum;
   g.arm_i = g.d * c.share_i;
   g.arm_j = g.d * c.share_j;
   return g;
+}
+
+// d2 = |r_ij|^2 known.
+inline PairGeometry pair_geometry(const Vec3& r_ij, double d2, const PairConstants& c) {
+  const double d = std::sqrt(d2);
+  return pair_geometry(r_ij, d, 1.0 / d, c);
 }
 
 inline PairGeometry pair_geometry(const Vec3& r_ij, double ai, double aj) {
@@ -115,21 +123,34 @@ struct LubricationForce {
   Vec3 shear;    // on i (tangential: makes the torques)
 };
 
-// F_sq = -X_A (du.n) n, X_A = squeeze_prefactor / h;  F_sh = -Y_A (du - (du.n) n),
-// Y_A = shear_prefactor ln(a'/h); h <- max(h, h_min a'); zero for h > h_cut a'.
-inline bool lubrication_force(const PairConstants& c, const PairGeometry& g, const Vec3& du,
-                              LubricationForce& out) {
-  if (g.h > c.lub_gap_cut) return false;
-  double xa = c.squeeze_at_floor, ya = c.shear_at_floor;
-  if (g.h > c.lub_gap_floor) {
-    const double inv_h = 1.0 / g.h;
+// The resistances at gap h: X_A = squeeze_prefactor / h, Y_A = shear_prefactor ln(a'/h), with
+// h <- max(h, h_min a'); false (no lubrication) for h > h_cut a'.
+inline bool lubrication_resistances(const PairConstants& c, double h, double& xa, double& ya) {
+  if (h > c.lub_gap_cut) return false;
+  xa = c.squeeze_at_floor;
+  ya = c.shear_at_floor;
+  if (h > c.lub_gap_floor) {
+    const double inv_h = 1.0 / h;
     xa = c.squeeze_prefactor * inv_h;
     ya = c.shear_prefactor * std::log(c.a_min * inv_h);
   }
+  return true;
+}
+
+// F_sq = -X_A (du.n) n, F_sh = -Y_A (du - (du.n) n), for resistances already known.
+inline void lubrication_force(const PairGeometry& g, const Vec3& du, double xa, double ya,
+                              LubricationForce& out) {
   const double un = dot(du, g.n);
   const Vec3 ut = du - un * g.n;
   out.squeeze = (-xa * un) * g.n;
   out.shear = -ya * ut;
+}
+
+inline bool lubrication_force(const PairConstants& c, const PairGeometry& g, const Vec3& du,
+                              LubricationForce& out) {
+  double xa = 0.0, ya = 0.0;
+  if (!lubrication_resistances(c, g.h, xa, ya)) return false;
+  lubrication_force(g, du, xa, ya, out);
   return true;
 }
 

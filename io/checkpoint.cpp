@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -19,68 +20,106 @@ namespace {
 constexpr char kMagic[8] = {'D', 'E', 'N', 'S', 'A', 'C', 'K', 'P'};
 constexpr std::uint32_t kEndianMark = 0x01020304;
 
+constexpr std::size_t kHeaderBytes = 8 + 4 + 4 + 8 + 8 + 8;
+constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
+
+// Streams the payload to a file descriptor through a 1 MiB buffer, hashing it on the way: a
+// checkpoint of 10^6 particles (~370 MB) never exists in memory as a second copy.
 class Writer {
  public:
+  Writer(int fd, std::string file) : fd_(fd), file_(std::move(file)) { buf_.reserve(kChunkBytes); }
   template <class T>
   void put(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    buf_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+    bytes(reinterpret_cast<const char*>(&v), sizeof(T));
   }
   template <class T>
   void put_vector(const std::vector<T>& v) {
     put<std::uint64_t>(v.size());
-    if (!v.empty()) buf_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) bytes(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void put_string(const std::string& s) {
     put<std::uint64_t>(s.size());
-    buf_ += s;
+    bytes(s.data(), s.size());
   }
-  const std::string& bytes() const { return buf_; }
+  void flush() {
+    write_all(buf_.data(), buf_.size());
+    buf_.clear();
+  }
+  std::uint64_t size() const { return size_; }
+  std::uint64_t checksum() const { return hash_; }
+  void write_all(const char* data, std::size_t n) {
+    std::size_t done = 0;
+    while (done < n) {
+      const ssize_t k = ::write(fd_, data + done, n - done);
+      if (k <= 0) throw InputError(fmt::format("write failed for '{}'", file_));
+      done += static_cast<std::size_t>(k);
+    }
+  }
 
  private:
-  std::string buf_;
+  void bytes(const char* data, std::size_t n) {
+    hash_ = fnv1a_update(hash_, data, n);
+    size_ += n;
+    while (n > 0) {
+      const std::size_t take = std::min(n, kChunkBytes - buf_.size());
+      buf_.insert(buf_.end(), data, data + take);
+      data += take;
+      n -= take;
+      if (buf_.size() == kChunkBytes) flush();
+    }
+  }
+  int fd_;
+  std::string file_;
+  std::vector<char> buf_;
+  std::uint64_t hash_ = kFnv1aOffset;
+  std::uint64_t size_ = 0;
 };
 
+// Parses the payload straight from the file (after its checksum was verified), so the only
+// large allocations are the arrays themselves; a length is checked against the bytes left
+// before anything is allocated for it.
 class Reader {
  public:
-  Reader(const std::string& buf, std::string file) : buf_(buf), file_(std::move(file)) {}
+  Reader(std::istream& in, std::uint64_t size, std::string file)
+      : in_(in), left_(size), file_(std::move(file)) {}
   template <class T>
   T get() {
-    need(sizeof(T));
     T v;
-    std::memcpy(&v, buf_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
+    read(reinterpret_cast<char*>(&v), sizeof(T));
     return v;
   }
   template <class T>
   std::vector<T> get_vector(std::uint64_t expected_max) {
     const auto n = get<std::uint64_t>();
     if (n > expected_max) corrupt("array length out of range");
-    need(n * sizeof(T));
+    if (n > left_ / sizeof(T)) corrupt("unexpected end of data");
     std::vector<T> v(n);
-    if (n) std::memcpy(v.data(), buf_.data() + at_, n * sizeof(T));
-    at_ += n * sizeof(T);
+    if (n) read(reinterpret_cast<char*>(v.data()), n * sizeof(T));
     return v;
   }
   std::string get_string() {
     const auto n = get<std::uint64_t>();
-    need(n);
-    std::string s = buf_.substr(at_, n);
-    at_ += n;
+    if (n > left_) corrupt("unexpected end of data");
+    std::string s(n, '\0');
+    read(s.data(), n);
     return s;
   }
-  bool done() const { return at_ == buf_.size(); }
+  bool done() const { return left_ == 0; }
   [[noreturn]] void corrupt(const std::string& what) const {
     throw InputError(fmt::format("checkpoint '{}' is corrupted: {}", file_, what));
   }
 
  private:
-  void need(std::uint64_t n) const {
-    if (n > buf_.size() - at_) corrupt("unexpected end of data");
+  void read(char* out, std::uint64_t n) {
+    if (n > left_) corrupt("unexpected end of data");
+    in_.read(out, static_cast<std::streamsize>(n));
+    if (!in_) corrupt("unexpected end of data");
+    left_ -= n;
   }
-  const std::string& buf_;
+  std::istream& in_;
+  std::uint64_t left_;
   std::string file_;
-  std::size_t at_ = 0;
 };
 
 // A checkpoint whose checksum matches can still hold a state the engine cannot step from
@@ -130,60 +169,60 @@ void check_restored_state(const Reader& r, const engine::Parameters& prm,
 void write_checkpoint(const std::filesystem::path& file, const engine::Simulation& sim,
                       const RunState& state) {
   const auto& p = sim.particles();
-  Writer w;
-  w.put_string(config_to_toml(sim.params()));
-  w.put<double>(sim.time());
-  w.put<std::int64_t>(sim.step_count());
-  w.put<double>(sim.dt());
-  w.put<double>(sim.time() - sim.time_since_build());
-  w.put<std::int64_t>(sim.neighbor_builds());
-  w.put<double>(sim.box().length());
-  w.put_vector(p.position);
-  w.put_vector(p.velocity);
-  w.put_vector(p.omega);
-  w.put_vector(p.force);
-  w.put_vector(p.torque);
-  w.put_vector(p.displacement);
-  w.put_vector(p.external_force);
-  w.put_vector(p.radius);
-  w.put_vector(p.mass);
-  w.put_vector(p.inertia);
-  w.put_vector(p.id);
-  w.put_vector(p.type);
-  w.put_vector(p.active);
-  w.put_vector(sim.pairs().first());
-  w.put_vector(sim.pairs().second());
-  w.put_vector(sim.pairs().history());
-  w.put<std::int64_t>(state.vtk_frames);
-  w.put<std::int64_t>(state.render_frames);
-  auto corr = state.correlation;
-  w.put<double>(corr.r_max());
-  w.put_vector(corr.sums());
-  w.put_vector(corr.counts());
-  w.put<std::int32_t>(corr.sample_count());
-  w.put<double>(corr.mean_square_sum());
-
-  const std::string& payload = w.bytes();
-  std::string out(kMagic, 8);
-  auto append = [&](auto v) { out.append(reinterpret_cast<const char*>(&v), sizeof(v)); };
-  append(kCheckpointVersion);
-  append(kEndianMark);
-  append(physics_hash(sim.params()));
-  append(static_cast<std::uint64_t>(payload.size()));
-  append(fnv1a(payload));
-  out += payload;
-
   const std::filesystem::path tmp = file.string() + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) throw InputError(fmt::format("cannot write checkpoint '{}'", tmp.string()));
-  std::size_t done = 0;
-  while (done < out.size()) {
-    const ssize_t k = ::write(fd, out.data() + done, out.size() - done);
-    if (k <= 0) {
-      ::close(fd);
+  try {
+    Writer w(fd, tmp.string());
+    // The header's size and checksum are known at the end: a placeholder first.
+    const std::string placeholder(kHeaderBytes, '\0');
+    w.write_all(placeholder.data(), placeholder.size());
+    w.put_string(config_to_toml(sim.params()));
+    w.put<double>(sim.time());
+    w.put<std::int64_t>(sim.step_count());
+    w.put<double>(sim.dt());
+    w.put<double>(sim.time() - sim.time_since_build());
+    w.put<std::int64_t>(sim.neighbor_builds());
+    w.put<double>(sim.box().length());
+    w.put_vector(p.position);
+    w.put_vector(p.velocity);
+    w.put_vector(p.omega);
+    w.put_vector(p.force);
+    w.put_vector(p.torque);
+    w.put_vector(p.displacement);
+    w.put_vector(p.external_force);
+    w.put_vector(p.radius);
+    w.put_vector(p.mass);
+    w.put_vector(p.inertia);
+    w.put_vector(p.id);
+    w.put_vector(p.type);
+    w.put_vector(p.active);
+    w.put_vector(sim.pairs().first());
+    w.put_vector(sim.pairs().second());
+    w.put_vector(sim.pairs().history());
+    w.put<std::int64_t>(state.vtk_frames);
+    w.put<std::int64_t>(state.render_frames);
+    auto corr = state.correlation;
+    w.put<double>(corr.r_max());
+    w.put_vector(corr.sums());
+    w.put_vector(corr.counts());
+    w.put<std::int32_t>(corr.sample_count());
+    w.put<double>(corr.mean_square_sum());
+
+    w.flush();
+
+    std::string header(kMagic, 8);
+    auto append = [&](auto v) { header.append(reinterpret_cast<const char*>(&v), sizeof(v)); };
+    append(kCheckpointVersion);
+    append(kEndianMark);
+    append(physics_hash(sim.params()));
+    append(w.size());
+    append(w.checksum());
+    if (::pwrite(fd, header.data(), header.size(), 0) != static_cast<ssize_t>(header.size()))
       throw InputError(fmt::format("write failed for '{}'", tmp.string()));
-    }
-    done += static_cast<std::size_t>(k);
+  } catch (...) {
+    ::close(fd);
+    throw;
   }
   ::fsync(fd);
   ::close(fd);
@@ -193,20 +232,22 @@ void write_checkpoint(const std::filesystem::path& file, const engine::Simulatio
 LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(fmt::format("cannot read checkpoint '{}'", file.string()));
-  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::size_t header = 8 + 4 + 4 + 8 + 8 + 8;
-  if (all.size() < header)
+  std::error_code ec;
+  const std::uintmax_t file_bytes = std::filesystem::file_size(file, ec);
+  if (ec) throw InputError(fmt::format("cannot read checkpoint '{}'", file.string()));
+  char head[kHeaderBytes];
+  if (file_bytes < kHeaderBytes || !in.read(head, kHeaderBytes))
     throw InputError(
-        fmt::format("checkpoint '{}' is truncated ({} bytes)", file.string(), all.size()));
-  if (std::memcmp(all.data(), kMagic, 8) != 0)
+        fmt::format("checkpoint '{}' is truncated ({} bytes)", file.string(), file_bytes));
+  if (std::memcmp(head, kMagic, 8) != 0)
     throw InputError(fmt::format("'{}' is not a densa checkpoint (bad magic)", file.string()));
   std::uint32_t version, endian;
   std::uint64_t hash, size, sum;
-  std::memcpy(&version, all.data() + 8, 4);
-  std::memcpy(&endian, all.data() + 12, 4);
-  std::memcpy(&hash, all.data() + 16, 8);
-  std::memcpy(&size, all.data() + 24, 8);
-  std::memcpy(&sum, all.data() + 32, 8);
+  std::memcpy(&version, head + 8, 4);
+  std::memcpy(&endian, head + 12, 4);
+  std::memcpy(&hash, head + 16, 8);
+  std::memcpy(&size, head + 24, 8);
+  std::memcpy(&sum, head + 32, 8);
   if (endian != kEndianMark)
     throw InputError(
         fmt::format("checkpoint '{}' was written on a machine of other endianness", file.string()));
@@ -214,14 +255,28 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
     throw InputError(
         fmt::format("checkpoint '{}' has format version {}, this densa reads version {}",
                     file.string(), version, kCheckpointVersion));
-  if (all.size() - header != size)
+  if (file_bytes - kHeaderBytes != size)
     throw InputError(fmt::format("checkpoint '{}' is truncated: {} payload bytes, header says {}",
-                                 file.string(), all.size() - header, size));
-  const std::string payload = all.substr(header);
-  if (fnv1a(payload) != sum)
-    throw InputError(fmt::format("checkpoint '{}' is corrupted: checksum mismatch", file.string()));
+                                 file.string(), file_bytes - kHeaderBytes, size));
+  // First pass: the checksum, chunk by chunk. Second pass: parse.
+  {
+    std::vector<char> chunk(kChunkBytes);
+    std::uint64_t h = kFnv1aOffset, left = size;
+    while (left > 0) {
+      const auto take = static_cast<std::size_t>(std::min<std::uint64_t>(left, kChunkBytes));
+      if (!in.read(chunk.data(), static_cast<std::streamsize>(take)))
+        throw InputError(fmt::format("checkpoint '{}' is truncated", file.string()));
+      h = fnv1a_update(h, chunk.data(), take);
+      left -= take;
+    }
+    if (h != sum)
+      throw InputError(
+          fmt::format("checkpoint '{}' is corrupted: checksum mismatch", file.string()));
+  }
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(kHeaderBytes));
 
-  Reader r(payload, file.string());
+  Reader r(in, size, file.string());
   LoadedCheckpoint out;
   out.params = parse_config(r.get_string(), file.string() + " (embedded config)", {});
   if (physics_hash(out.params) != hash) r.corrupt("config hash mismatch");

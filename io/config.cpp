@@ -376,13 +376,16 @@ std::uint64_t physics_hash(const Parameters& p) {
   return fnv1a(j.dump());
 }
 
-std::uint64_t fnv1a(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
+std::uint64_t fnv1a_update(std::uint64_t h, const char* bytes, std::size_t n) {
+  for (std::size_t k = 0; k < n; ++k) {
+    h ^= static_cast<unsigned char>(bytes[k]);
     h *= 1099511628211ULL;
   }
   return h;
+}
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  return fnv1a_update(kFnv1aOffset, bytes.data(), bytes.size());
 }
 
 std::vector<std::pair<std::string, std::string>> config_keys() {

@@ -29,7 +29,10 @@ void apply_override(engine::Parameters& p, const std::string& assignment);
 nlohmann::json config_to_json(const engine::Parameters& p);
 std::string config_to_toml(const engine::Parameters& p);
 
-// FNV-1a of a byte string (config hashes, checkpoint checksums).
+// FNV-1a of a byte string (config hashes, checkpoint checksums); fnv1a_update continues a hash
+// over more bytes (fnv1a(s) == fnv1a_update(kFnv1aOffset, s.data(), s.size())).
+inline constexpr std::uint64_t kFnv1aOffset = 1469598103934665603ULL;
+std::uint64_t fnv1a_update(std::uint64_t h, const char* bytes, std::size_t n);
 std::uint64_t fnv1a(const std::string& bytes);
 
 // Hash of the keys that define the physics (everything but output.*, run.threads and

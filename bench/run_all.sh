@@ -4,8 +4,8 @@
 # 1. the issue's two cases (N = 1000, phi = 0.56, dt = 2e-3) with 1 and 2 threads;
 # 2. the full model from N = 1e3 to 1e6 (cost per particle-step, 2-thread speed-up, peak RSS);
 # 3. the Google Benchmark kernels (cell list, rebuild, step, stress, thermo, VTK write, render).
-# Run it on an otherwise idle machine; it takes about 20 minutes (the N = 1e6 packing alone
-# takes several).
+# Run it on an otherwise idle machine; it takes about 15 minutes (the N = 1e6 packing alone
+# takes 1.5).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 densa=${DENSA:-$here/build/densa}

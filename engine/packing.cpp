@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "engine/cell_list.hpp"
 #include "engine/errors.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/parallel.hpp"
@@ -174,6 +175,18 @@ PackingResult make_packing(const SystemParams& s, ParticleStore& store, double t
   for (int stage = 1; stage <= stages; ++stage) {
     const double phi_stage = phi0 + (s.phi - phi0) * stage / stages;
     const double scale = std::cbrt(phi_stage / s.phi);
+    // Spheres near in space near in memory (x-major cells), as the step loop does: random
+    // centres in random order made every pair a cache miss (4-5 minutes at N = 10^6).
+    {
+      CellList cells;
+      cells.build(store.position, box, 2.0 * a_max);
+      const std::vector<std::uint32_t> order = cells.sorted();
+      store.permute(order);
+      relaxer.list.remap(order);
+      std::vector<double> permuted(n);
+      for (std::size_t i = 0; i < n; ++i) permuted[i] = full_radius[order[i]];
+      full_radius.swap(permuted);
+    }
     for (std::size_t i = 0; i < n; ++i) store.radius[i] = scale * full_radius[i];
     relaxer.max_radius = scale * a_max;
     const bool last = stage == stages;

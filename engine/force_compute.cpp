@@ -68,9 +68,10 @@ ContactForce ForceCompute::contact_forces(const ParticleStore& p, const PairList
 // to hide their latency, few enough for the batch's scratch arrays to stay in registers and L1.
 constexpr std::size_t kPairBatch = 16;
 
-// The pair loop (SPEC §1 items 2 and 3), batch by batch in three stages: images and squared
-// distances; square roots, 1/d and the lubrication resistances (independent across the batch);
-// the forces. The same arithmetic as one pair at a time, so the same bits. Everything it reads
+// The pair loop (SPEC §1 items 2 and 3). With lubrication, batch by batch in three stages:
+// images and squared distances; square roots, 1/d and the lubrication resistances
+// (independent across the batch, so their latencies overlap); the forces. The same arithmetic
+// as one pair at a time, so the same bits. Everything it reads
 // repeatedly is a local copy or a raw pointer, so the compiler keeps it in registers across the
 // byte-sized state stores. Thread t takes the t-th of equal contiguous ranges of pairs.
 template <bool kLubrication, bool kDetail>
@@ -98,73 +99,97 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
   const auto nt = static_cast<std::size_t>(omp_get_num_threads());
   const auto t = static_cast<std::size_t>(omp_get_thread_num());
   const std::size_t k_begin = npairs * t / nt, k_end = npairs * (t + 1) / nt;
-  Vec3 r[kPairBatch];
-  double d2[kPairBatch], d[kPairBatch], inv_d[kPairBatch], xa[kPairBatch], ya[kPairBatch];
-  int y_image[kPairBatch], cls[kPairBatch];
-  bool lub_on[kPairBatch];
-  for (std::size_t kb = k_begin; kb < k_end; kb += kPairBatch) {
-    const std::size_t m = std::min(kPairBatch, k_end - kb);
-    // 1. images and squared distances
-    for (std::size_t q = 0; q < m; ++q) {
-      const std::uint32_t i = first[kb + q], j = second[kb + q];
-      cls[q] = 2 * (type[i] & 1) + (type[j] & 1);
+  // Apart: zero forces and the state; a spring left from an earlier contact is erased.
+  auto apart = [&](std::size_t k) {
+    out_sum[k] = PairSum{};
+    out_state[k] = kPairApart;
+    if constexpr (kDetail) out_hydro[k] = Vec3{};
+    Vec3& xi = history[k];
+    if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0) xi = Vec3{};
+  };
+  // A pair in range, from its image r (|r| = d, 1/d) and its lubrication resistances.
+  auto interact = [&](std::size_t k, const PairConstants& c, const Vec3& r, double d, double inv_d,
+                      int y_image, bool lub_on, double xa, double ya) {
+    const std::uint32_t i = first[k], j = second[k];
+    const PairGeometry g = pair_geometry(r, d, inv_d, c);
+    const Vec3 du_lin = box.velocity_difference(velocity[i], velocity[j], y_image);
+    const Vec3 du = surface_velocity_difference(g, du_lin, omega[i], omega[j]);
+    Vec3 f_contact{}, f_hydro{}, f_tangential{};
+    std::uint8_t state = kPairApart;
+    if (lub_on) {
+      LubricationForce lub;
+      lubrication_force(g, du, xa, ya, lub);
+      f_hydro = lub.squeeze + lub.shear;
+      f_tangential = lub.shear;
+      state = kPairLubrication;
+    }
+    if (g.h < 0.0) {
+      const ContactForce cf = contact_force(contact, g, du, dt, history[k]);
+      f_contact = cf.normal + cf.tangential;
+      f_tangential += cf.tangential;
+      state = static_cast<std::uint8_t>(kPairContact | (cf.sliding ? kPairSliding : 0));
+      const double ov = -g.h / g.a_min;
+      if (ov > worst) worst = ov;
+    } else {
+      history[k] = Vec3{};  // the contact broke (or never formed): erase the spring
+    }
+    // T_i = -l_i n x F_t = a_i * (-(d/(a_i+a_j)) n x F_t)
+    out_sum[k] = PairSum{f_contact + f_hydro, (-g.arm_scale) * cross(g.n, f_tangential)};
+    out_state[k] = state;
+    if constexpr (kDetail) out_hydro[k] = f_hydro;
+  };
+
+  if constexpr (!kLubrication) {
+    // Contact only: little work per pair and most pairs of the list apart (the skin), so one
+    // pair at a time (staging measured 20 % slower here).
+    for (std::size_t k = k_begin; k < k_end; ++k) {
+      const std::uint32_t i = first[k], j = second[k];
+      const PairConstants& c = table[2 * (type[i] & 1) + (type[j] & 1)];
       const PairImage img = box.minimum_image(position[i], position[j]);
-      r[q] = img.r;
-      y_image[q] = img.y_image;
-      d2[q] = norm2(img.r);
-    }
-    // 2. d, 1/d, lubrication resistances X_A, Y_A (SPEC §1 item 2)
-    for (std::size_t q = 0; q < m; ++q) {
-      const PairConstants& c = table[cls[q]];
-      d[q] = std::sqrt(d2[q]);
-      inv_d[q] = 1.0 / d[q];
-      lub_on[q] = false;
-      xa[q] = ya[q] = 0.0;
-      if constexpr (kLubrication) {
-        if (d2[q] < c.reach2)
-          lub_on[q] = lubrication_resistances(c, d[q] - c.radius_sum, xa[q], ya[q]);
-      }
-    }
-    // 3. forces
-    for (std::size_t q = 0; q < m; ++q) {
-      const std::size_t k = kb + q;
-      const PairConstants& c = table[cls[q]];
-      if (!(d2[q] < c.reach2)) {
-        // Apart: zero forces and the state.
-        out_sum[k] = PairSum{};
-        out_state[k] = kPairApart;
-        if constexpr (kDetail) out_hydro[k] = Vec3{};
-        Vec3& xi = history[k];
-        if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0) xi = Vec3{};
+      const double d2 = norm2(img.r);
+      if (!(d2 < c.reach2)) {
+        apart(k);
         continue;
       }
-      const std::uint32_t i = first[k], j = second[k];
-      const PairGeometry g = pair_geometry(r[q], d[q], inv_d[q], c);
-      const Vec3 du_lin = box.velocity_difference(velocity[i], velocity[j], y_image[q]);
-      const Vec3 du = surface_velocity_difference(g, du_lin, omega[i], omega[j]);
-      Vec3 f_contact{}, f_hydro{}, f_tangential{};
-      std::uint8_t state = kPairApart;
-      if (lub_on[q]) {
-        LubricationForce lub;
-        lubrication_force(g, du, xa[q], ya[q], lub);
-        f_hydro = lub.squeeze + lub.shear;
-        f_tangential = lub.shear;
-        state = kPairLubrication;
+      const double d = std::sqrt(d2);
+      interact(k, c, img.r, d, 1.0 / d, img.y_image, false, 0.0, 0.0);
+    }
+  } else {
+    Vec3 r[kPairBatch];
+    double d2[kPairBatch], d[kPairBatch], inv_d[kPairBatch], xa[kPairBatch], ya[kPairBatch];
+    int y_image[kPairBatch], cls[kPairBatch];
+    bool lub_on[kPairBatch];
+    for (std::size_t kb = k_begin; kb < k_end; kb += kPairBatch) {
+      const std::size_t m = std::min(kPairBatch, k_end - kb);
+      // 1. images and squared distances
+      for (std::size_t q = 0; q < m; ++q) {
+        const std::uint32_t i = first[kb + q], j = second[kb + q];
+        cls[q] = 2 * (type[i] & 1) + (type[j] & 1);
+        const PairImage img = box.minimum_image(position[i], position[j]);
+        r[q] = img.r;
+        y_image[q] = img.y_image;
+        d2[q] = norm2(img.r);
       }
-      if (g.h < 0.0) {
-        const ContactForce cf = contact_force(contact, g, du, dt, history[k]);
-        f_contact = cf.normal + cf.tangential;
-        f_tangential += cf.tangential;
-        state = static_cast<std::uint8_t>(kPairContact | (cf.sliding ? kPairSliding : 0));
-        const double ov = -g.h / g.a_min;
-        if (ov > worst) worst = ov;
-      } else {
-        history[k] = Vec3{};  // the contact broke (or never formed): erase the spring
+      // 2. d, 1/d and the lubrication resistances X_A, Y_A (SPEC §1 item 2) of pairs in range
+      for (std::size_t q = 0; q < m; ++q) {
+        const PairConstants& c = table[cls[q]];
+        lub_on[q] = false;
+        d[q] = inv_d[q] = xa[q] = ya[q] = 0.0;
+        if (!(d2[q] < c.reach2)) continue;
+        d[q] = std::sqrt(d2[q]);
+        inv_d[q] = 1.0 / d[q];
+        lub_on[q] = lubrication_resistances(c, d[q] - c.radius_sum, xa[q], ya[q]);
       }
-      // T_i = -l_i n x F_t = a_i * (-(d/(a_i+a_j)) n x F_t)
-      out_sum[k] = PairSum{f_contact + f_hydro, (-g.arm_scale) * cross(g.n, f_tangential)};
-      out_state[k] = state;
-      if constexpr (kDetail) out_hydro[k] = f_hydro;
+      // 3. forces
+      for (std::size_t q = 0; q < m; ++q) {
+        const std::size_t k = kb + q;
+        const PairConstants& c = table[cls[q]];
+        if (!(d2[q] < c.reach2)) {
+          apart(k);
+        } else {
+          interact(k, c, r[q], d[q], inv_d[q], y_image[q], lub_on[q], xa[q], ya[q]);
+        }
+      }
     }
   }
   if (worst > max_overlap) max_overlap = worst;

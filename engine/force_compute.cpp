@@ -71,9 +71,9 @@ constexpr std::size_t kPairBatch = 16;
 // The pair loop (SPEC §1 items 2 and 3). With lubrication, batch by batch in three stages:
 // images and squared distances; square roots, 1/d and the lubrication resistances
 // (independent across the batch, so their latencies overlap); the forces. The same arithmetic
-// as one pair at a time, so the same bits. Everything it reads
-// repeatedly is a local copy or a raw pointer, so the compiler keeps it in registers across the
-// byte-sized state stores. Thread t takes the t-th of equal contiguous ranges of pairs.
+// as one pair at a time, so the same bits. Everything it reads repeatedly is a local copy or a
+// raw pointer, so the compiler keeps it in registers across the byte-sized state stores.
+// Thread t takes the t-th of equal contiguous ranges of pairs.
 template <bool kLubrication, bool kDetail>
 void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdwardsBox& box_ref,
                              double dt, double& max_overlap) {

@@ -66,6 +66,49 @@ TEST(Checkpoint, RunOf2nStepsEqualsNPlusCheckpointPlusResumePlusN) {
   }
 }
 
+// Checkpoints are streamed in 1 MiB chunks (io/checkpoint.cpp): a checkpoint of several
+// chunks round-trips every field; a flipped byte in a later chunk and a missing last byte are
+// refused.
+TEST(Checkpoint, ACheckpointOfSeveralChunksRoundTripsAndIsChecked) {
+  engine::Parameters p = active_params();
+  p.system.n = 12000;
+  p.system.phi = 0.5;
+  engine::Simulation sim(p);
+  sim.run_steps(3);
+  const auto dir = scratch("chunks");
+  const auto file = dir / "checkpoint.bin";
+  io::RunState state;
+  state.correlation = engine::VelocityCorrelation(5.0, 10);
+  io::write_checkpoint(file, sim, state);
+  const auto bytes = fs::file_size(file);
+  ASSERT_GT(bytes, std::uintmax_t{3} << 20);  // more than three chunks
+  auto loaded = io::read_checkpoint(file);
+  const auto& a = sim.particles();
+  const auto& b = loaded.sim->particles();
+  EXPECT_TRUE(same(a.position, b.position));
+  EXPECT_TRUE(same(a.velocity, b.velocity));
+  EXPECT_TRUE(same(a.omega, b.omega));
+  EXPECT_TRUE(same(a.force, b.force));
+  EXPECT_TRUE(same(a.displacement, b.displacement));
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(sim.pairs().first(), loaded.sim->pairs().first());
+  EXPECT_EQ(sim.pairs().second(), loaded.sim->pairs().second());
+  EXPECT_TRUE(same(sim.pairs().history(), loaded.sim->pairs().history()));
+  EXPECT_TRUE(same(a.torque, b.torque));
+  EXPECT_EQ(a.radius, b.radius);
+  EXPECT_EQ(a.active, b.active);
+  EXPECT_EQ(sim.step_count(), loaded.sim->step_count());
+  std::ifstream in(file, std::ios::binary);
+  const std::string s1((std::istreambuf_iterator<char>(in)), {});
+
+  std::string flipped = s1;
+  flipped[(std::size_t{5} << 19) + 17] ^= 0x10;  // in the third chunk
+  std::ofstream(dir / "flipped.bin", std::ios::binary) << flipped;
+  EXPECT_THROW(io::read_checkpoint(dir / "flipped.bin"), InputError);
+  std::ofstream(dir / "short.bin", std::ios::binary) << s1.substr(0, s1.size() - 1);
+  EXPECT_THROW(io::read_checkpoint(dir / "short.bin"), InputError);
+}
+
 TEST(Checkpoint, DamagedOrForeignFilesAreRefused) {
   engine::Parameters p = active_params();
   p.system.n = 120;

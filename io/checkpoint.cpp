@@ -260,7 +260,7 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
                                  file.string(), file_bytes - kHeaderBytes, size));
   // First pass: the checksum, chunk by chunk. Second pass: parse.
   {
-    std::vector<char> chunk(kChunkBytes);
+    std::vector<char> chunk(static_cast<std::size_t>(std::min<std::uint64_t>(size, kChunkBytes)));
     std::uint64_t h = kFnv1aOffset, left = size;
     while (left > 0) {
       const auto take = static_cast<std::size_t>(std::min<std::uint64_t>(left, kChunkBytes));

@@ -200,7 +200,6 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
                                  bool detail) {
   const double t0 = omp_get_wtime();
   pair_forces_.resize(pairs.size(), detail);
-  if (p.tumble.size() != p.size()) p.tumble.resize(p.size());  // a store filled field by field
   // Pair constants depend only on the two size classes: a 2x2 table, refreshed when the pair
   // list is rebuilt.
   if (table_build_ != pairs.builds()) {

@@ -42,7 +42,6 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   permute_field(id, order);
   permute_field(type, order);
   permute_field(active, order);
-  tumble.resize(order.size());
   permute_field(tumble, order);
 }
 

@@ -115,6 +115,8 @@ Simulation::Simulation(const Parameters& p) : params_(p) {
 Simulation::Simulation(const Parameters& p, ParticleStore particles, double box_length)
     : params_(p), particles_(std::move(particles)), box_(box_length, p.shear.rate) {
   activity_ = Activity(p.active, static_cast<std::uint64_t>(p.system.seed), p.shear.rate);
+  // A store filled field by field (checkpoint, tests) has no clocks: fresh ones, filled on use.
+  particles_.tumble.assign(particles_.size(), TumbleClock{});
   dt_ = p.run.dt > 0.0 ? p.run.dt : default_time_step(p);
   forces_ = ForceCompute(p);
   cutoff_ = PairCutoff{p.lubrication.enabled ? p.lubrication.h_cut : 0.0,

@@ -174,6 +174,8 @@ ForceChainScene load_scene_file(const fs::path& contacts_vtu, bool with_particle
   if (lubrication && lubrication->GetNumberOfTuples() != n_cells) lubrication = nullptr;
 
   vtkPoints* pts = grid->GetPoints();
+  if (pts && !pts->GetData()) pts = nullptr;
+  const vtkIdType n_points = pts ? pts->GetNumberOfPoints() : 0;
   vtkNew<vtkIdList> ids;
   scene.segments.reserve(static_cast<std::size_t>(n_cells));
   for (vtkIdType c = 0; c < n_cells && pts; ++c) {
@@ -190,9 +192,12 @@ ForceChainScene load_scene_file(const fs::path& contacts_vtu, bool with_particle
     }
     grid->GetCellPoints(c, ids);
     for (vtkIdType k = 0; k + 1 < ids->GetNumberOfIds(); ++k) {
+      const vtkIdType a = ids->GetId(k), b = ids->GetId(k + 1);
+      // A cell naming a point the file does not have (a damaged or crafted file): skipped.
+      if (a < 0 || b < 0 || a >= n_points || b >= n_points) continue;
       ChainSegment s;
-      pts->GetPoint(ids->GetId(k), s.from.data());
-      pts->GetPoint(ids->GetId(k + 1), s.to.data());
+      pts->GetPoint(a, s.from.data());
+      pts->GetPoint(b, s.to.data());
       s.force = f;
       scene.segments.push_back(s);
     }

@@ -261,5 +261,25 @@ TEST(FuzzRegression, RenderRefusesTheVtuCrashInputs) {
   fs::remove_all(dir);
 }
 
+// vtu_fuzzer, third session: a contacts file that VTK reads, whose line cell names a point the
+// file does not have. load_scene_file read the point (SIGSEGV in VTK's GetTuple); such a
+// segment is now skipped.
+TEST(FuzzRegression, VtuCellNamingAMissingPointIsSkippedNotRead) {
+  const fs::path dir = fs::temp_directory_path() / fmt::format("densa_vtu_points_{}", ::getpid());
+  fs::create_directories(dir);
+  const fs::path f = dir / "contacts_000000.vtu";
+  fs::copy_file(corpus("crash-df2c21fc-cell-point-out-of-range.vtu"), f,
+                fs::copy_options::overwrite_existing);
+  try {
+    const auto scene = render::load_scene_file(f, false);
+    for (const auto& s : scene.segments) {
+      EXPECT_TRUE(std::isfinite(s.from[0]) && std::isfinite(s.to[0]));
+    }
+  } catch (const InputError&) {
+    // refusing the file is as good as skipping the segment
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace densa

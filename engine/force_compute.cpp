@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <unistd.h>
+
 #include "engine/errors.hpp"
 
 namespace densa::engine {
@@ -67,6 +69,35 @@ ContactForce ForceCompute::contact_forces(const ParticleStore& p, const PairList
 // Pairs per batch of the pair loop: enough independent square roots, divisions and logarithms
 // to hide their latency, few enough for the batch's scratch arrays to stay in registers and L1.
 constexpr std::size_t kPairBatch = 16;
+// How many pairs ahead the loops ask for the second particle's position, velocity, spin and
+// type. Its partners come from the neighbouring cells, far apart in memory once the state is
+// larger than L2, and the hardware prefetcher does not follow those gathers (docs/performance.md:
+// at N = 10^5 the pair pass takes 0.70-0.74 of its time contact only, 0.90-0.96 with
+// lubrication; at N <= 10^4 the prefetches only cost instructions, 2-6 %).
+constexpr std::size_t kPrefetchAhead = 64;
+
+namespace {
+
+// Whether the gathered fields of all particles (position, velocity, spin, type) overflow L2.
+bool gathers_exceed_l2(std::size_t n) {
+  static const std::size_t l2_bytes = [] {
+    const long size = sysconf(_SC_LEVEL2_CACHE_SIZE);
+    return size > 0 ? static_cast<std::size_t>(size) : std::size_t{1} << 20;
+  }();
+  return n * (3 * sizeof(Vec3) + sizeof(std::int32_t)) > l2_bytes;
+}
+
+// Asks for the second particle of pair k's gathered fields (a hint: no effect on the results).
+void prefetch_partner(const std::uint32_t* second, std::size_t k, const Vec3* position,
+                      const Vec3* velocity, const Vec3* omega, const std::int32_t* type) {
+  const std::uint32_t j = second[k];
+  __builtin_prefetch(&position[j]);
+  __builtin_prefetch(&velocity[j]);
+  __builtin_prefetch(&omega[j]);
+  __builtin_prefetch(&type[j]);
+}
+
+}  // namespace
 
 // The pair loop (SPEC §1 items 2 and 3). With lubrication, batch by batch in three stages:
 // images and squared distances; square roots, 1/d and the lubrication resistances
@@ -99,6 +130,7 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
   const auto nt = static_cast<std::size_t>(omp_get_num_threads());
   const auto t = static_cast<std::size_t>(omp_get_thread_num());
   const std::size_t k_begin = npairs * t / nt, k_end = npairs * (t + 1) / nt;
+  const bool prefetch = gathers_exceed_l2(p.size());
   // Apart: zero forces and the state; a spring left from an earlier contact is erased.
   auto apart = [&](std::size_t k) {
     out_sum[k] = PairSum{};
@@ -131,7 +163,10 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
       const double ov = -g.h / g.a_min;
       if (ov > worst) worst = ov;
     } else {
-      history[k] = Vec3{};  // the contact broke (or never formed): erase the spring
+      // The contact broke (or never formed): erase the spring. Only when there is one, so that
+      // the history of the many pairs never in contact stays clean in the cache.
+      Vec3& xi = history[k];
+      if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0) xi = Vec3{};
     }
     // T_i = -l_i n x F_t = a_i * (-(d/(a_i+a_j)) n x F_t)
     out_sum[k] = PairSum{f_contact + f_hydro, (-g.arm_scale) * cross(g.n, f_tangential)};
@@ -143,6 +178,8 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
     // Contact only: little work per pair and most pairs of the list apart (the skin), so one
     // pair at a time (staging measured 20 % slower here).
     for (std::size_t k = k_begin; k < k_end; ++k) {
+      if (prefetch && k + kPrefetchAhead < k_end)
+        prefetch_partner(second, k + kPrefetchAhead, position, velocity, omega, type);
       const std::uint32_t i = first[k], j = second[k];
       const PairConstants& c = table[2 * (type[i] & 1) + (type[j] & 1)];
       const PairImage img = box.minimum_image(position[i], position[j]);
@@ -161,6 +198,12 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
     bool lub_on[kPairBatch];
     for (std::size_t kb = k_begin; kb < k_end; kb += kPairBatch) {
       const std::size_t m = std::min(kPairBatch, k_end - kb);
+      // 0. ask for the partners of a batch further on
+      if (prefetch) {
+        const std::size_t ahead_end = std::min(kb + kPrefetchAhead + m, k_end);
+        for (std::size_t k = kb + kPrefetchAhead; k < ahead_end; ++k)
+          prefetch_partner(second, k, position, velocity, omega, type);
+      }
       // 1. images and squared distances
       for (std::size_t q = 0; q < m; ++q) {
         const std::uint32_t i = first[kb + q], j = second[kb + q];

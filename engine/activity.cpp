@@ -33,11 +33,13 @@ std::vector<std::uint8_t> Activity::choose_active(std::size_t n) const {
   return active;
 }
 
+double Activity::phase_of(std::int64_t id) const {
+  return synchronous_ ? 0.0
+                      : counter_uniform(seed_, RngStream::phase, static_cast<std::uint64_t>(id), 0);
+}
+
 std::int64_t Activity::tumble_index(std::int64_t id, double time) const {
-  const double phase =
-      synchronous_ ? 0.0
-                   : counter_uniform(seed_, RngStream::phase, static_cast<std::uint64_t>(id), 0);
-  return static_cast<std::int64_t>(std::floor((time - start_time_) / persistence_ + phase));
+  return static_cast<std::int64_t>(std::floor(runs_since_start(time) + phase_of(id)));
 }
 
 Vec3 Activity::direction(std::int64_t id, double time) const {
@@ -46,20 +48,10 @@ Vec3 Activity::direction(std::int64_t id, double time) const {
                              static_cast<std::uint64_t>(k));
 }
 
-Vec3 Activity::direction(std::int64_t id, double time, TumbleClock& clock) const {
-  // The same arithmetic as tumble_index(): bitwise the same index, so the same direction.
-  if (clock.phase < 0.0)
-    clock.phase = synchronous_
-                      ? 0.0
-                      : counter_uniform(seed_, RngStream::phase, static_cast<std::uint64_t>(id), 0);
-  const auto k =
-      static_cast<std::int64_t>(std::floor((time - start_time_) / persistence_ + clock.phase));
-  if (k != clock.index) {
-    clock.index = k;
-    clock.direction = counter_unit_vector(
-        seed_, RngStream::direction, static_cast<std::uint64_t>(id), static_cast<std::uint64_t>(k));
-  }
-  return clock.direction;
+void Activity::start_run(std::int64_t id, std::int64_t k, TumbleClock& clock) const {
+  clock.index = k;
+  clock.direction = counter_unit_vector(seed_, RngStream::direction, static_cast<std::uint64_t>(id),
+                                        static_cast<std::uint64_t>(k));
 }
 
 }  // namespace densa::engine

@@ -6,6 +6,7 @@
 // same directions.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -30,9 +31,12 @@ class Activity {
   std::int64_t tumble_index(std::int64_t id, double time) const;
   Vec3 direction(std::int64_t id, double time) const;
 
-  // The same direction, remembered in the particle's clock until its next tumble (the force
-  // loop asks every step; the direction changes every tau_p). Bitwise identical to direction().
-  Vec3 direction(std::int64_t id, double time, TumbleClock& clock) const;
+  // (t - t_on)/tau_p: the same for every particle, so the force loop computes it once a step.
+  double runs_since_start(double time) const { return (time - start_time_) / persistence_; }
+  // The same direction at runs = runs_since_start(t), remembered in the particle's clock until
+  // its next tumble (the force loop asks every step; the direction changes every tau_p).
+  // Bitwise identical to direction(id, t).
+  const Vec3& run_direction(std::int64_t id, double runs, TumbleClock& clock) const;
 
  private:
   double fraction_ = 0.0;
@@ -41,6 +45,17 @@ class Activity {
   double start_time_ = 0.0;
   bool synchronous_ = false;
   std::uint64_t seed_ = 0;
+
+  double phase_of(std::int64_t id) const;
+  void start_run(std::int64_t id, std::int64_t k, TumbleClock& clock) const;
 };
+
+inline const Vec3& Activity::run_direction(std::int64_t id, double runs, TumbleClock& clock) const {
+  // The same arithmetic as tumble_index(): bitwise the same index, so the same direction.
+  if (clock.phase < 0.0) clock.phase = phase_of(id);
+  const auto k = static_cast<std::int64_t>(std::floor(runs + clock.phase));
+  if (k != clock.index) start_run(id, k, clock);
+  return clock.direction;
+}
 
 }  // namespace densa::engine

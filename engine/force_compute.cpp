@@ -257,6 +257,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   const auto& incident = pairs.incident();
   const bool active_on = activity.on_at(time);
   const double fa = activity.force();
+  const double runs = activity.runs_since_start(time);
   const Vec3 vorticity = box.flow_vorticity();
   const std::size_t n = p.size();
   double max_overlap = 0.0;
@@ -309,7 +310,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
       f += drag_coefficient(a) * (box.flow_velocity(p.position[i]) - p.velocity[i]);
       t += rotational_drag_coefficient(a) * (vorticity - p.omega[i]);
       // Activity F_a e_i (SPEC §1 item 4)
-      if (active_on && p.active[i]) f += fa * activity.direction(p.id[i], time, p.tumble[i]);
+      if (active_on && p.active[i]) f += fa * activity.run_direction(p.id[i], runs, p.tumble[i]);
       f += p.external_force[i];
       p.force[i] = f;
       p.torque[i] = t;

@@ -91,7 +91,7 @@ TEST(Activity, TumbleClocksInTheStoreGiveTheStatelessDirections) {
     if (step == 200) store.permute(reverse);
     for (std::size_t k = 0; k < store.size(); ++k) {
       const std::int64_t before = store.tumble[k].index;
-      const Vec3 e = act.direction(store.id[k], t, store.tumble[k]);
+      const Vec3 e = act.run_direction(store.id[k], act.runs_since_start(t), store.tumble[k]);
       const Vec3 ref = act.direction(store.id[k], t);
       ASSERT_EQ(e.x, ref.x);
       ASSERT_EQ(e.y, ref.y);

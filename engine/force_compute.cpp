@@ -7,9 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <unistd.h>
-
 #include "engine/errors.hpp"
+#include "engine/prefetch.hpp"
 
 namespace densa::engine {
 
@@ -69,32 +68,25 @@ ContactForce ForceCompute::contact_forces(const ParticleStore& p, const PairList
 // Pairs per batch of the pair loop: enough independent square roots, divisions and logarithms
 // to hide their latency, few enough for the batch's scratch arrays to stay in registers and L1.
 constexpr std::size_t kPairBatch = 16;
-// How many pairs ahead the loops ask for the second particle's position, velocity, spin and
-// type. Its partners come from the neighbouring cells, far apart in memory once the state is
-// larger than L2, and the hardware prefetcher does not follow those gathers (docs/performance.md:
-// at N = 10^5 the pair pass takes 0.70-0.74 of its time contact only, 0.90-0.96 with
+// How many pairs ahead the pair loops ask for the second particle's gathered fields, and
+// whether they do: once those fields of all particles overflow L2 (docs/performance.md: at
+// N = 10^5 the pair pass then takes 0.70-0.74 of its time contact only, 0.90-0.96 with
 // lubrication; at N <= 10^4 the prefetches only cost instructions, 2-6 %).
 constexpr std::size_t kPrefetchAhead = 64;
+// How many particles ahead the per-particle pass asks for the pair records, and whether it
+// does: once the records are well beyond L2 (measured here: 16 L2s, between N = 3 x 10^4,
+// 7 MB of records, where it was neutral, and 10^5, 24 MB, where the pass took 0.70 of its
+// time; 0.72-0.76 at 10^6; +20 % at 10^4, where the records are still in a cache).
+constexpr std::size_t kRecordPrefetchAhead = 4;
 
 namespace {
 
-// Whether the gathered fields of all particles (position, velocity, spin, type) overflow L2.
 bool gathers_exceed_l2(std::size_t n) {
-  static const std::size_t l2_bytes = [] {
-    const long size = sysconf(_SC_LEVEL2_CACHE_SIZE);
-    return size > 0 ? static_cast<std::size_t>(size) : std::size_t{1} << 20;
-  }();
-  return n * (3 * sizeof(Vec3) + sizeof(std::int32_t)) > l2_bytes;
+  return n * (3 * sizeof(Vec3) + sizeof(std::int32_t)) > l2_cache_bytes();
 }
 
-// Asks for the second particle of pair k's gathered fields (a hint: no effect on the results).
-void prefetch_partner(const std::uint32_t* second, std::size_t k, const Vec3* position,
-                      const Vec3* velocity, const Vec3* omega, const std::int32_t* type) {
-  const std::uint32_t j = second[k];
-  __builtin_prefetch(&position[j]);
-  __builtin_prefetch(&velocity[j]);
-  __builtin_prefetch(&omega[j]);
-  __builtin_prefetch(&type[j]);
+bool records_exceed_caches(std::size_t npairs) {
+  return npairs * sizeof(PairSum) > 16 * l2_cache_bytes();
 }
 
 }  // namespace
@@ -130,7 +122,7 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
   const auto nt = static_cast<std::size_t>(omp_get_num_threads());
   const auto t = static_cast<std::size_t>(omp_get_thread_num());
   const std::size_t k_begin = npairs * t / nt, k_end = npairs * (t + 1) / nt;
-  const bool prefetch = gathers_exceed_l2(p.size());
+  const bool prefetch_partners = gathers_exceed_l2(p.size());
   // Apart: zero forces and the state; a spring left from an earlier contact is erased.
   auto apart = [&](std::size_t k) {
     out_sum[k] = PairSum{};
@@ -178,7 +170,7 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
     // Contact only: little work per pair and most pairs of the list apart (the skin), so one
     // pair at a time (staging measured 20 % slower here).
     for (std::size_t k = k_begin; k < k_end; ++k) {
-      if (prefetch && k + kPrefetchAhead < k_end)
+      if (prefetch_partners && k + kPrefetchAhead < k_end)
         prefetch_partner(second, k + kPrefetchAhead, position, velocity, omega, type);
       const std::uint32_t i = first[k], j = second[k];
       const PairConstants& c = table[2 * (type[i] & 1) + (type[j] & 1)];
@@ -199,7 +191,7 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
     for (std::size_t kb = k_begin; kb < k_end; kb += kPairBatch) {
       const std::size_t m = std::min(kPairBatch, k_end - kb);
       // 0. ask for the partners of a batch further on
-      if (prefetch) {
+      if (prefetch_partners) {
         const std::size_t ahead_end = std::min(kb + kPrefetchAhead + m, k_end);
         for (std::size_t k = kb + kPrefetchAhead; k < ahead_end; ++k)
           prefetch_partner(second, k, position, velocity, omega, type);
@@ -260,6 +252,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   const double runs = activity.runs_since_start(time);
   const Vec3 vorticity = box.flow_vorticity();
   const std::size_t n = p.size();
+  const bool prefetch_records = records_exceed_caches(pairs.size());
   double max_overlap = 0.0;
   bool finite = true;
   double t1 = t0;
@@ -293,6 +286,8 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
     // ---- particle pass: own pairs in fixed order, one-body forces, closing kick -----------
 #pragma omp for schedule(static) reduction(&& : finite)
     for (std::size_t i = 0; i < n; ++i) {
+      if (prefetch_records && i + kRecordPrefetchAhead < n)
+        prefetch_pair_records(start.data(), incident.data(), sum, i + kRecordPrefetchAhead);
       Vec3 f{}, t{};
       for (std::uint32_t e = start[i]; e < start[i + 1]; ++e) {
         const std::uint32_t entry = incident[e];

@@ -53,11 +53,19 @@ void repair_header(std::string& file) {
   }
 }
 
+// The file each input is written to; removed when the fuzzer exits (left after a crash).
+struct ScratchFile {
+  std::filesystem::path path = std::filesystem::temp_directory_path() /
+                               ("densa_checkpoint_fuzz_" + std::to_string(::getpid()) + ".bin");
+  ~ScratchFile() {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+  }
+};
+
 const std::filesystem::path& scratch_file() {
-  static const std::filesystem::path f =
-      std::filesystem::temp_directory_path() /
-      ("densa_checkpoint_fuzz_" + std::to_string(::getpid()) + ".bin");
-  return f;
+  static const ScratchFile f;
+  return f.path;
 }
 
 }  // namespace

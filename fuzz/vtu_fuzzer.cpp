@@ -21,13 +21,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The directory each input is written to; removed when the fuzzer exits (left after a crash).
+struct ScratchDir {
+  fs::path path = fs::temp_directory_path() / ("densa_vtu_fuzz_" + std::to_string(::getpid()));
+  ScratchDir() { fs::create_directories(path); }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
 const fs::path& scratch_dir() {
-  static const fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("densa_vtu_fuzz_" + std::to_string(::getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
-  return d;
+  static const ScratchDir d;
+  return d.path;
 }
 
 void write(const fs::path& f, const std::uint8_t* data, std::size_t size) {

@@ -1,0 +1,51 @@
+// Software prefetch for the force pass's irregular reads (docs/performance.md, "Prefetch").
+// Hints only: they change when data arrives, never what is computed, so results are the same
+// bits with or without them. Below the sizes where they pay (data in L2 or a warm L3) they
+// only cost instructions, so the force pass asks for them by size (engine/force_compute.cpp).
+#pragma once
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+
+#include "engine/pair_forces.hpp"
+#include "engine/vec3.hpp"
+
+namespace densa::engine {
+
+// This core's L2 in bytes (1 MiB when the system does not say).
+inline std::size_t l2_cache_bytes() {
+  static const std::size_t bytes = [] {
+    const long size = sysconf(_SC_LEVEL2_CACHE_SIZE);
+    return size > 0 ? static_cast<std::size_t>(size) : std::size_t{1} << 20;
+  }();
+  return bytes;
+}
+
+// The pair loop's gathers of the second particle j of pair k: position, velocity, spin, type.
+// Its partners come from the neighbouring cells, far apart in memory once the state is larger
+// than L2, and the hardware prefetcher does not follow them.
+inline void prefetch_partner(const std::uint32_t* second, std::size_t k, const Vec3* position,
+                             const Vec3* velocity, const Vec3* omega, const std::int32_t* type) {
+  const std::uint32_t j = second[k];
+  __builtin_prefetch(&position[j]);
+  __builtin_prefetch(&velocity[j]);
+  __builtin_prefetch(&omega[j]);
+  __builtin_prefetch(&type[j]);
+}
+
+// The per-particle pass's reads of particle i's pair records: both cache lines of each
+// 48-byte record (two of three records straddle a line). The records of the pairs where i is
+// second were written one x-layer of cells earlier, megabytes back at N >= 10^5.
+inline void prefetch_pair_records(const std::uint32_t* incident_start,
+                                  const std::uint32_t* incident, const PairSum* sum,
+                                  std::size_t i) {
+  for (std::uint32_t e = incident_start[i]; e < incident_start[i + 1]; ++e) {
+    const char* record = reinterpret_cast<const char*>(&sum[incident[e] >> 1]);
+    __builtin_prefetch(record);
+    __builtin_prefetch(record + sizeof(PairSum) - 1);
+  }
+}
+
+}  // namespace densa::engine

@@ -23,6 +23,7 @@ struct BenchArgs {
   std::vector<std::string> cases{"contact", "full"};
   std::vector<std::string> overrides;
   std::vector<int> threads{1, 2};
+  std::vector<std::string> prefetch;  // empty: as the case says (run.prefetch)
   std::int64_t steps = 2000;
   std::int64_t warmup = 200;
   std::string json;
@@ -85,6 +86,7 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
                       {"n", p.system.n},
                       {"phi", p.system.phi},
                       {"threads", threads},
+                      {"prefetch", p.run.prefetch},
                       {"steps", args.steps},
                       {"seconds", seconds},
                       {"steps_per_second", steps / seconds},
@@ -107,10 +109,13 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
 }
 
 int run_bench(const BenchArgs& args) {
+  std::vector<engine::PrefetchMode> prefetch_modes;  // checked before any packing
+  for (const auto& m : args.prefetch) prefetch_modes.push_back(engine::prefetch_mode_from(m));
   nlohmann::json all = nlohmann::json::array();
   std::cout << fmt::format(
-      "{:<10} {:>7} {:>5} {:>3} {:>11} {:>13} {:>11} {:>12} {:>9} | {:>6} {:>6} {:>6} {:>6}\n",
-      "case", "N", "phi", "thr", "steps/s", "part-steps/s", "cpu-s/strain", "pair-eval/s",
+      "{:<10} {:>7} {:>5} {:>3} {:>4} {:>11} {:>13} {:>11} {:>12} {:>9} | {:>6} {:>6} {:>6} "
+      "{:>6}\n",
+      "case", "N", "phi", "thr", "pf", "steps/s", "part-steps/s", "cpu-s/strain", "pair-eval/s",
       "RSS MiB", "neigh%", "pair%", "reduce%", "integ%");
   for (const auto& c : args.cases) {
     // One packing per case (or a checkpoint's state); each thread count continues the same run.
@@ -126,22 +131,26 @@ int run_bench(const BenchArgs& args) {
     }
     engine::Simulation& sim = *owned;
     const engine::Parameters& p = sim.params();
-    for (int t : args.threads) {
-      const auto j = bench_one(c, sim, t, args);
-      const double s = j["seconds"].get<double>();
-      const auto& k = j["kernels"];
-      std::cout << fmt::format(
-          "{:<10} {:>7} {:>5.3f} {:>3} {:>11.4g} {:>13.4g} {:>11.4g} {:>12.4g} {:>9.1f} | {:>6.1f} "
-          "{:>6.1f} {:>6.1f} {:>6.1f}\n",
-          c.size() > 10 ? c.substr(c.size() - 10) : c, p.system.n, p.system.phi, t,
-          j["steps_per_second"].get<double>(), j["particle_steps_per_second"].get<double>(),
-          j["cpu_seconds_per_strain"].get<double>(), j["pair_evaluations_per_second"].get<double>(),
-          j["peak_rss_mib"].get<double>(), 100 * k["neighbor"].get<double>() / s,
-          100 * k["pair"].get<double>() / s, 100 * k["reduce"].get<double>() / s,
-          100 * k["integrate"].get<double>() / s);
-      std::cout.flush();
-      all.push_back(j);
-    }
+    std::vector<engine::PrefetchMode> modes = prefetch_modes;
+    if (modes.empty()) modes.push_back(sim.forces().prefetch());
+    for (int t : args.threads)
+      for (engine::PrefetchMode mode : modes) {
+        sim.set_prefetch(mode);
+        const auto j = bench_one(c, sim, t, args);
+        const double s = j["seconds"].get<double>();
+        const auto& k = j["kernels"];
+        std::cout << fmt::format(
+            "{:<10} {:>7} {:>5.3f} {:>3} {:>4} {:>11.4g} {:>13.4g} {:>11.4g} {:>12.4g} {:>9.1f} | "
+            "{:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f}\n",
+            c.size() > 10 ? c.substr(c.size() - 10) : c, p.system.n, p.system.phi, t,
+            p.run.prefetch, j["steps_per_second"].get<double>(),
+            j["particle_steps_per_second"].get<double>(), j["cpu_seconds_per_strain"].get<double>(),
+            j["pair_evaluations_per_second"].get<double>(), j["peak_rss_mib"].get<double>(),
+            100 * k["neighbor"].get<double>() / s, 100 * k["pair"].get<double>() / s,
+            100 * k["reduce"].get<double>() / s, 100 * k["integrate"].get<double>() / s);
+        std::cout.flush();
+        all.push_back(j);
+      }
   }
   if (!args.json.empty()) std::ofstream(args.json) << all.dump(2) << "\n";
   return 0;
@@ -157,6 +166,9 @@ void register_bench_command(CLI::App& app, int& exit_code) {
                   "checkpoint files (*.bin: their state, no packing)");
   cmd->add_option("--set", args->overrides, "override a key in every case (e.g. system.n=10000)");
   cmd->add_option("--threads", args->threads, "thread counts to run (default 1 2)");
+  cmd->add_option("--prefetch", args->prefetch,
+                  "prefetch modes to run with each thread count: auto, on, off (default: the "
+                  "case's run.prefetch); e.g. --prefetch on off on off for an A/B in one process");
   cmd->add_option("--steps", args->steps, "timed steps (default 2000)")->check(CLI::PositiveNumber);
   cmd->add_option("--warmup", args->warmup, "untimed steps first (default 200)");
   cmd->add_option("--json", args->json, "also write the results as JSON");

@@ -16,6 +16,7 @@ ForceCompute::ForceCompute(const Parameters& p)
     : contact_{p.contact.kn, p.contact.kt, p.contact.friction},
       lubrication_{p.fluid.viscosity, p.lubrication.h_cut, p.lubrication.h_min},
       lubrication_on_(p.lubrication.enabled),
+      prefetch_(prefetch_mode_from(p.run.prefetch)),
       viscosity_(p.fluid.viscosity) {}
 
 double ForceCompute::pair_load_imbalance() const {
@@ -122,7 +123,9 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
   const auto nt = static_cast<std::size_t>(omp_get_num_threads());
   const auto t = static_cast<std::size_t>(omp_get_thread_num());
   const std::size_t k_begin = npairs * t / nt, k_end = npairs * (t + 1) / nt;
-  const bool prefetch_partners = gathers_exceed_l2(p.size());
+  const bool prefetch_partners =
+      prefetch_ == PrefetchMode::on ||
+      (prefetch_ == PrefetchMode::automatic && gathers_exceed_l2(p.size()));
   // Apart: zero forces and the state; a spring left from an earlier contact is erased.
   auto apart = [&](std::size_t k) {
     out_sum[k] = PairSum{};
@@ -252,7 +255,9 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   const double runs = activity.runs_since_start(time);
   const Vec3 vorticity = box.flow_vorticity();
   const std::size_t n = p.size();
-  const bool prefetch_records = records_exceed_caches(pairs.size());
+  const bool prefetch_records =
+      prefetch_ == PrefetchMode::on ||
+      (prefetch_ == PrefetchMode::automatic && records_exceed_caches(pairs.size()));
   double max_overlap = 0.0;
   bool finite = true;
   double t1 = t0;

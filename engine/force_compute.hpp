@@ -16,6 +16,7 @@
 #include "engine/pair_list.hpp"
 #include "engine/parameters.hpp"
 #include "engine/particle_store.hpp"
+#include "engine/prefetch.hpp"
 
 namespace densa::engine {
 
@@ -44,6 +45,8 @@ class ForceCompute {
   const ContactModel& contact_model() const { return contact_; }
   const LubricationModel& lubrication_model() const { return lubrication_; }
   bool lubrication_enabled() const { return lubrication_on_; }
+  PrefetchMode prefetch() const { return prefetch_; }
+  void set_prefetch(PrefetchMode mode) { prefetch_ = mode; }
   double drag_coefficient(double radius) const;             // 6 pi eta a
   double rotational_drag_coefficient(double radius) const;  // 8 pi eta a^3
 
@@ -59,6 +62,7 @@ class ForceCompute {
   ContactModel contact_;
   LubricationModel lubrication_;
   bool lubrication_on_ = true;
+  PrefetchMode prefetch_ = PrefetchMode::automatic;
   double viscosity_ = 0.1;
   PairForces pair_forces_;
   PairConstants constants_[2][2];  // by size class (type & 1) of i and j

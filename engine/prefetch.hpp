@@ -8,11 +8,19 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 #include "engine/pair_forces.hpp"
 #include "engine/vec3.hpp"
 
 namespace densa::engine {
+
+// run.prefetch: by size (the thresholds measured in docs/performance.md), always, or never.
+enum class PrefetchMode { automatic, on, off };
+
+// "auto", "on" or "off"; anything else is an InputError naming run.prefetch.
+PrefetchMode prefetch_mode_from(const std::string& name);
+const char* prefetch_mode_name(PrefetchMode mode);
 
 // This core's L2 in bytes (1 MiB when the system does not say).
 inline std::size_t l2_cache_bytes() {

@@ -56,6 +56,7 @@ void Simulation::validate(const Parameters& p) {
   positive(p.run.max_overlap, "run.max_overlap");
   if (p.run.threads < 0) throw InputError("run.threads must be >= 0");
   if (p.run.sort_every < 0) throw InputError("run.sort_every must be >= 0");
+  prefetch_mode_from(p.run.prefetch);  // InputError for anything but auto, on, off
   if (p.run.dt > 0.0 && !p.run.force) {
     const double limit = stable_time_step_limit(p);
     if (p.run.dt > limit)

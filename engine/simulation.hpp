@@ -65,11 +65,17 @@ class Simulation {
   const KernelTimers& timers() const { return timers_; }
   std::int64_t neighbor_builds() const { return pairs_.builds(); }
 
-  // A resumed run may change only its length, thread count and outputs.
+  // A resumed run may change only its length, thread count, prefetch and outputs.
   void set_target_params(const Parameters& p) {
     params_.shear.strain = p.shear.strain;
     params_.run.threads = p.run.threads;
+    set_prefetch(prefetch_mode_from(p.run.prefetch));
     params_.output = p.output;
+  }
+  // run.prefetch for the following steps (the same results whatever the mode).
+  void set_prefetch(PrefetchMode mode) {
+    params_.run.prefetch = prefetch_mode_name(mode);
+    forces_.set_prefetch(mode);
   }
   // Restore the clock (checkpoints): time, step and the Lees–Edwards offset follow.
   void set_clock(double time, std::int64_t step);

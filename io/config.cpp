@@ -76,6 +76,7 @@ const std::vector<Key>& keys() {
       {"run", "skin", Kind::real, [](Parameters& p) -> void* { return &p.run.skin; }},
       {"run", "max_overlap", Kind::real, [](Parameters& p) -> void* { return &p.run.max_overlap; }},
       {"run", "force", Kind::boolean, [](Parameters& p) -> void* { return &p.run.force; }},
+      {"run", "prefetch", Kind::string, [](Parameters& p) -> void* { return &p.run.prefetch; }},
       {"run", "sort_every", Kind::integer,
        [](Parameters& p) -> void* { return &p.run.sort_every; }},
       {"output", "dir", Kind::string, [](Parameters& p) -> void* { return &p.output.dir; }},
@@ -371,6 +372,7 @@ std::uint64_t physics_hash(const Parameters& p) {
   nlohmann::json j = config_to_json(p);
   j.erase("output");
   j["run"].erase("threads");
+  j["run"].erase("prefetch");
   j["shear"].erase("strain");
   j["analysis"].erase("steady_start");
   return fnv1a(j.dump());

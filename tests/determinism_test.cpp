@@ -7,6 +7,7 @@
 
 #include <stdexcept>
 
+#include "engine/errors.hpp"
 #include "engine/simulation.hpp"
 #include "engine/stress.hpp"
 #include "engine/thermo.hpp"
@@ -50,6 +51,37 @@ TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalTrajectories) {
   EXPECT_TRUE(bitwise_equal(one.velocity, two.velocity));
   EXPECT_TRUE(bitwise_equal(one.omega, two.omega));
   EXPECT_EQ(one.eta_r, two.eta_r);
+}
+
+// Software prefetch is a hint: forced on or off, with 1 or 2 threads, the run is the same to the
+// bit, with lubrication (batched pair loop) and without (one pair at a time). At this size
+// "auto" leaves it off, so "on" is what puts the prefetch paths under test (and under the
+// sanitizers: they index the pair and incidence arrays ahead of the loops).
+TEST(Determinism, PrefetchOnOrOffGivesTheSameRun) {
+  for (bool lubrication : {true, false}) {
+    auto trajectory = [lubrication](const char* prefetch, int threads) {
+      omp_set_num_threads(threads);
+      engine::Parameters p = small_active_system();
+      p.lubrication.enabled = lubrication;
+      p.run.prefetch = prefetch;
+      engine::Simulation sim(p);
+      EXPECT_EQ(sim.forces().prefetch(), engine::prefetch_mode_from(prefetch));
+      sim.run_steps(400);
+      return State{sim.particles().position, sim.particles().velocity, sim.particles().omega,
+                   engine::compute_thermo(sim).eta_r};
+    };
+    const State off = trajectory("off", 1);
+    for (int threads : {1, 2}) {
+      const State on = trajectory("on", threads);
+      EXPECT_TRUE(bitwise_equal(off.position, on.position)) << lubrication << threads;
+      EXPECT_TRUE(bitwise_equal(off.velocity, on.velocity)) << lubrication << threads;
+      EXPECT_TRUE(bitwise_equal(off.omega, on.omega)) << lubrication << threads;
+      EXPECT_EQ(off.eta_r, on.eta_r);
+    }
+  }
+  engine::Parameters bad = small_active_system();
+  bad.run.prefetch = "sometimes";
+  EXPECT_THROW(engine::Simulation::validate(bad), InputError);
 }
 
 // The run loop records the per-pair detail only on observed steps: that must not change the

@@ -3,7 +3,8 @@
 #   bash bench/run_all.sh [OUTDIR]
 # 1. the two cases (N = 1000, phi = 0.56, dt = 2e-3) with 1 and 2 threads;
 # 2. the full model from N = 1e3 to 1e6 (cost per particle-step, 2-thread speed-up, peak RSS);
-# 3. the Google Benchmark kernels (cell list, rebuild, step, stress, thermo, VTK write, render).
+# 3. software prefetch forced on and off at N = 1e4 and 1e5 (is run.prefetch = auto right here?);
+# 4. the Google Benchmark kernels (cell list, rebuild, step, stress, thermo, VTK write, render).
 # Run it on an otherwise idle machine; it takes about 15 minutes (the N = 1e6 packing alone
 # takes 1.5).
 set -euo pipefail
@@ -21,5 +22,10 @@ for n in 1000 10000 100000 1000000; do
   /usr/bin/time -f "   peak RSS %M KiB" "$densa" bench full --set system.n=$n --threads 1 2 \
     --steps "$steps" --warmup 5 --json "$out/full_n$n.json"
 done
-echo "== 3. kernels"
+echo "== 3. software prefetch on and off, alternating in one process (N = 1e4 and 1e5)"
+for n in 10000 100000; do
+  "$densa" bench full --set system.n=$n --threads 1 --prefetch on off on off \
+    --steps $((3000000 / n)) --warmup 5 --json "$out/prefetch_n$n.json"
+done
+echo "== 4. kernels"
 "$micro" --benchmark_min_time=0.5 --benchmark_out="$out/microbench.json" --benchmark_out_format=json

@@ -52,6 +52,8 @@ void print_end_summary(std::ostream& log, const io::RunTimings& t, const nlohman
                      t.neighbor_builds);
   log << fmt::format("Load imbalance of the pair pass between threads: {:.1f} %\n",
                      100.0 * t.load_imbalance);
+  log << fmt::format("Prefetch ({}): partners {}, pair records {}\n", t.prefetch,
+                     t.prefetch_partners ? "on" : "off", t.prefetch_records ? "on" : "off");
   log << "Section  |   time (s) |  %total\n";
   const std::pair<const char*, double> rows[] = {
       {"Neigh", k.neighbor},  {"Pair", k.pair},     {"Reduce", k.reduce},
@@ -183,6 +185,9 @@ int run_loop(RunContext& ctx) {
   t.threads = ctx.threads;
   t.neighbor_builds = sim.neighbor_builds() - builds_before;
   t.load_imbalance = sim.forces().pair_load_imbalance();
+  t.prefetch = p.run.prefetch;
+  t.prefetch_partners = sim.forces().prefetched_partners();
+  t.prefetch_records = sim.forces().prefetched_records();
   const auto& now = sim.timers();
   t.kernels.neighbor = now.neighbor - timers_before.neighbor;
   t.kernels.pair = now.pair - timers_before.pair;

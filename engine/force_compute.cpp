@@ -123,9 +123,7 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
   const auto nt = static_cast<std::size_t>(omp_get_num_threads());
   const auto t = static_cast<std::size_t>(omp_get_thread_num());
   const std::size_t k_begin = npairs * t / nt, k_end = npairs * (t + 1) / nt;
-  const bool prefetch_partners =
-      prefetch_ == PrefetchMode::on ||
-      (prefetch_ == PrefetchMode::automatic && gathers_exceed_l2(p.size()));
+  const bool prefetch_partners = prefetch_partners_;
   // Apart: zero forces and the state; a spring left from an earlier contact is erased.
   auto apart = [&](std::size_t k) {
     out_sum[k] = PairSum{};
@@ -255,9 +253,11 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   const double runs = activity.runs_since_start(time);
   const Vec3 vorticity = box.flow_vorticity();
   const std::size_t n = p.size();
-  const bool prefetch_records =
-      prefetch_ == PrefetchMode::on ||
-      (prefetch_ == PrefetchMode::automatic && records_exceed_caches(pairs.size()));
+  prefetch_partners_ = prefetch_ == PrefetchMode::on ||
+                       (prefetch_ == PrefetchMode::automatic && gathers_exceed_l2(n));
+  prefetch_records_ = prefetch_ == PrefetchMode::on ||
+                      (prefetch_ == PrefetchMode::automatic && records_exceed_caches(pairs.size()));
+  const bool prefetch_records = prefetch_records_;
   double max_overlap = 0.0;
   bool finite = true;
   double t1 = t0;

@@ -47,6 +47,10 @@ class ForceCompute {
   bool lubrication_enabled() const { return lubrication_on_; }
   PrefetchMode prefetch() const { return prefetch_; }
   void set_prefetch(PrefetchMode mode) { prefetch_ = mode; }
+  // What the last evaluation prefetched: the pair loop's partners, the per-particle pass's
+  // pair records (by size under PrefetchMode::automatic).
+  bool prefetched_partners() const { return prefetch_partners_; }
+  bool prefetched_records() const { return prefetch_records_; }
   double drag_coefficient(double radius) const;             // 6 pi eta a
   double rotational_drag_coefficient(double radius) const;  // 8 pi eta a^3
 
@@ -63,6 +67,7 @@ class ForceCompute {
   LubricationModel lubrication_;
   bool lubrication_on_ = true;
   PrefetchMode prefetch_ = PrefetchMode::automatic;
+  bool prefetch_partners_ = false, prefetch_records_ = false;
   double viscosity_ = 0.1;
   PairForces pair_forces_;
   PairConstants constants_[2][2];  // by size class (type & 1) of i and j

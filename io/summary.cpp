@@ -49,21 +49,24 @@ nlohmann::json make_summary(const engine::Parameters& p,
                                {"xi", corr.fit_length(2.0 * a_s)},
                                {"file", "velocity_correlation.csv"}};
   const auto& k = t.kernels;
-  j["timings"] = {{"steps", t.steps},
-                  {"loop_seconds", t.loop_seconds},
-                  {"particle_steps_per_second", t.particle_steps_per_second()},
-                  {"steps_per_second",
-                   t.loop_seconds > 0 ? static_cast<double>(t.steps) / t.loop_seconds : 0.0},
-                  {"threads", t.threads},
-                  {"neighbor_builds", t.neighbor_builds},
-                  {"load_imbalance", t.load_imbalance},
-                  {"kernels",
-                   {{"neighbor", k.neighbor},
-                    {"pair", k.pair},
-                    {"reduce", k.reduce},
-                    {"integrate", k.integrate},
-                    {"output", k.output},
-                    {"other", std::max(0.0, t.loop_seconds - k.total())}}}};
+  j["timings"] = {
+      {"steps", t.steps},
+      {"loop_seconds", t.loop_seconds},
+      {"particle_steps_per_second", t.particle_steps_per_second()},
+      {"steps_per_second",
+       t.loop_seconds > 0 ? static_cast<double>(t.steps) / t.loop_seconds : 0.0},
+      {"threads", t.threads},
+      {"neighbor_builds", t.neighbor_builds},
+      {"load_imbalance", t.load_imbalance},
+      {"prefetch",
+       {{"mode", t.prefetch}, {"partners", t.prefetch_partners}, {"records", t.prefetch_records}}},
+      {"kernels",
+       {{"neighbor", k.neighbor},
+        {"pair", k.pair},
+        {"reduce", k.reduce},
+        {"integrate", k.integrate},
+        {"output", k.output},
+        {"other", std::max(0.0, t.loop_seconds - k.total())}}}};
   return j;
 }
 

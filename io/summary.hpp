@@ -22,7 +22,9 @@ struct RunTimings {
   std::int64_t particles = 0;
   int threads = 1;
   std::int64_t neighbor_builds = 0;
-  double load_imbalance = 0.0;  // pair pass: slowest thread / mean - 1
+  double load_imbalance = 0.0;    // pair pass: slowest thread / mean - 1
+  std::string prefetch = "auto";  // run.prefetch, and what it did at the last step:
+  bool prefetch_partners = false, prefetch_records = false;
   engine::KernelTimers kernels;
   double particle_steps_per_second() const {
     return loop_seconds > 0

@@ -40,8 +40,8 @@ TEST(Cli, UnknownKeyExitsWithCode2AndWritesNothing) {
 TEST(Cli, BadValuesAreRefusedWithCode2) {
   const auto dir = scratch("bad");
   const auto cfg = write_config(dir, "[system]\nn = 200\n");
-  for (const std::string set :
-       {"system.phi=0.8", "system.n=-5", "contact.kn=-1", "run.dt=0.05", "system.phi=0.69"}) {
+  for (const std::string set : {"system.phi=0.8", "system.n=-5", "contact.kn=-1", "run.dt=0.05",
+                                "system.phi=0.69", "run.prefetch=sometimes"}) {
     const auto out = dir / "out";
     const auto r = run_densa("run " + cfg.string() + " --out " + out.string() + " --set " + set);
     EXPECT_EQ(r.code, 2) << set << ": " << r.output;
@@ -82,8 +82,12 @@ TEST(Cli, ShortRunWritesThermoSummaryAndCheckpoint) {
                                 "[system]\nn = 200\nphi = 0.45\n[shear]\nstrain = 0.004\n"
                                 "[output]\nthermo_every = 0.001\ncheckpoint_every = 0.002\n");
   const auto out = dir / "out";
-  const auto r = run_densa("run " + cfg.string() + " --out " + out.string() + " --threads 2");
+  const auto r = run_densa("run " + cfg.string() + " --out " + out.string() +
+                           " --threads 2 --set run.prefetch=on");
   ASSERT_EQ(r.code, 0) << r.output;
+  // The end-of-run table says what the force pass prefetched.
+  EXPECT_NE(r.output.find("Prefetch (on): partners on, pair records on"), std::string::npos)
+      << r.output;
   for (const char* f : {"thermo.csv", "summary.json", "checkpoint.bin", "config.toml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   std::ifstream in(out / "thermo.csv");

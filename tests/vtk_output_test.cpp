@@ -1,14 +1,10 @@
 // The VTK writers (io/vtk_writer.hpp) read back with VTK's own XML reader: arrays, types and
-// values, boundary-crossing contacts as two half-segments, the sheared box, TimeValue, and the
-// .pvd collections including resume truncation.
-#include <unistd.h>
-
+// values, boundary-crossing contacts as two half-segments, the sheared box and TimeValue.
+// The series and their .pvd collections: tests/vtk_series_test.cpp.
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,115 +20,16 @@
 #include <vtkPoints.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
-#include <vtkXMLUnstructuredGridReader.h>
 
-#include "engine/errors.hpp"
-#include "io/pvd_collection.hpp"
 #include "io/vtk_writer.hpp"
+#include "tests/vtk_test_support.hpp"
 
 namespace fs = std::filesystem;
 using densa::io::Frame;
-using densa::io::PvdEntry;
 using densa::io::Vec3d;
+using namespace densa::vtk_test;
 
 namespace {
-
-// A fresh directory under the test temp dir, unique per test and process; removed afterwards.
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    path = fs::path(testing::TempDir()) /
-           ("densa_vtk_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
-constexpr double box_length = 10.0;
-constexpr double box_offset = 3.0;
-
-struct ContactSpec {
-  std::size_t i, j;
-  Vec3d separation;  // minimum-image r_i - r_j
-  Vec3d force;
-  double overlap;
-  std::int32_t sliding;
-  std::int32_t lubrication_only;
-};
-
-// Seven particles and four pairs:
-//   0: 0-1 plain contact
-//   1: 2-3 across the y boundary: 3's image above is at (2.2 + offset, 0.3 + L) = (5.2, 10.3)
-//   2: 4-5 across the x boundary: 5's image is at (10.3, 5.2)
-//   3: 1-6 lubrication-only, plain
-Frame test_frame() {
-  Frame f;
-  f.time = 12.5;
-  f.strain = 0.375;
-  f.box = {box_length, box_offset};
-  auto& p = f.particles;
-  p.position = {{1, 1, 1},   {2, 1, 1},     {5, 9.5, 5}, {2.2, 0.3, 5},
-                {9.8, 5, 5}, {0.3, 5.2, 5}, {3.3, 1, 1}};
-  const std::size_t n = p.position.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const double x = static_cast<double>(k);
-    p.velocity.push_back({x, 0.5 * x, -x});
-    p.nonaffine_velocity.push_back({0.1 * x, 0.2, 0.3});
-    p.omega.push_back({0.0, 0.0, -0.5 * x});
-    p.force.push_back({1e-3 * x, -2.0, 3.5});
-    p.torque.push_back({0.0, x * x, 0.0});
-    p.active_direction.push_back(k % 2 ? Vec3d{0.0, 0.0, 0.0} : Vec3d{0.6, 0.8, 0.0});
-    p.radius.push_back(k % 2 ? 0.7 : 0.5);
-    p.id.push_back((std::int64_t{1} << 40) + 100 + static_cast<std::int64_t>(k));
-    p.type.push_back(static_cast<std::int32_t>(k % 2));
-    p.active.push_back(k % 2 ? 0 : 1);
-    p.coordination.push_back(static_cast<std::int32_t>(k + 1));
-  }
-  const std::vector<ContactSpec> specs = {
-      {0, 1, {-1.0, 0.0, 0.0}, {-0.3, 0.04, 0.0}, 0.2, 0, 0},
-      {2, 3, {5 - 5.2, 9.5 - 10.3, 0.0}, {0.1, 0.2, -0.05}, 0.01, 1, 0},
-      {4, 5, {9.8 - 10.3, 5 - 5.2, 0.0}, {0.0, 0.0, 0.25}, 0.03, 0, 0},
-      {1, 6, {-1.3, 0.0, 0.0}, {0.0, 0.0, 0.0}, -0.1, 0, 1},
-  };
-  auto& c = f.contacts;
-  for (const ContactSpec& s : specs) {
-    c.position_i.push_back(p.position[s.i]);
-    c.position_j.push_back(p.position[s.j]);
-    c.separation.push_back(s.separation);
-    c.force.push_back(s.force);
-    c.fn.push_back(0.9 * std::hypot(s.force[0], s.force[1], s.force[2]));
-    c.ft.push_back(0.1 * std::hypot(s.force[0], s.force[1], s.force[2]));
-    c.overlap.push_back(s.overlap);
-    c.sliding.push_back(s.sliding);
-    c.lubrication_only.push_back(s.lubrication_only);
-    c.i.push_back(p.id[s.i]);
-    c.j.push_back(p.id[s.j]);
-  }
-  return f;
-}
-
-vtkSmartPointer<vtkUnstructuredGrid> read_vtu(const fs::path& file) {
-  auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
-  reader->SetFileName(file.c_str());
-  reader->Update();
-  EXPECT_EQ(reader->GetErrorCode(), 0u) << file;
-  vtkSmartPointer<vtkUnstructuredGrid> grid = reader->GetOutput();
-  return grid;
-}
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 double length(const Vec3d& v) { return std::hypot(v[0], v[1], v[2]); }
 
@@ -205,21 +102,6 @@ std::vector<std::string> array_names(vtkDataSetAttributes* data) {
   std::vector<std::string> names;
   for (int k = 0; k < data->GetNumberOfArrays(); ++k) names.emplace_back(data->GetArrayName(k));
   return names;
-}
-
-bool has_tmp_files(const fs::path& dir) {
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() == ".tmp") return true;
-  }
-  return false;
-}
-
-Frame frame_at(double strain) {
-  Frame f = test_frame();
-  f.strain = strain;
-  f.time = 10.0 * strain;
-  f.box.offset = std::fmod(strain * box_length, box_length);
-  return f;
 }
 
 }  // namespace
@@ -444,139 +326,4 @@ TEST(VtkOutput, UnwritableDirectoryThrowsAndLeavesNoFile) {
   vtkObject::GlobalWarningDisplayOn();
   EXPECT_FALSE(fs::exists(file));
   EXPECT_FALSE(fs::exists(dir.path / "missing" / "particles.vtu.tmp"));
-}
-
-TEST(VtkOutput, SeriesWritesCollectionsWithStrainTimesteps) {
-  ScratchDir dir;
-  densa::io::VtkSeriesWriter writer(dir.path / "run", false);
-  const std::vector<double> strains = {0.0, 0.1, 0.2, 1.0 / 3.0};
-  for (double s : strains) writer.write(frame_at(s));
-  EXPECT_EQ(writer.frames_written(), 4);
-  EXPECT_FALSE(has_tmp_files(dir.path / "run"));
-  for (const std::string kind : {"particles", "contacts", "box"}) {
-    SCOPED_TRACE(kind);
-    const fs::path pvd = dir.path / "run" / (kind + ".pvd");
-    const std::string text = read_text(pvd);
-    EXPECT_EQ(text.rfind("<?xml version=\"1.0\"?>", 0), 0u);
-    EXPECT_NE(
-        text.find("<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">"),
-        std::string::npos);
-    EXPECT_NE(text.find("<DataSet timestep=\"0.1\" group=\"\" part=\"0\" file=\"" + kind +
-                        "_000001.vtu\"/>"),
-              std::string::npos);
-    const std::vector<PvdEntry> entries = densa::io::parse_pvd(text, pvd.string());
-    ASSERT_EQ(entries.size(), strains.size());
-    for (std::size_t k = 0; k < strains.size(); ++k) {
-      EXPECT_NEAR(entries[k].timestep, strains[k], 1e-11);
-      EXPECT_EQ(entries[k].file, densa::io::VtkSeriesWriter::file_name(kind, static_cast<int>(k)));
-      auto grid = read_vtu(dir.path / "run" / entries[k].file);
-      EXPECT_EQ(grid->GetFieldData()->GetArray("TimeValue")->GetComponent(0, 0), strains[k]);
-    }
-  }
-  EXPECT_EQ(densa::io::VtkSeriesWriter::file_name("particles", 3), "particles_000003.vtu");
-}
-
-TEST(VtkOutput, ResumeDropsLaterEntriesAndContinuesNumbering) {
-  ScratchDir dir;
-  {
-    densa::io::VtkSeriesWriter first(dir.path, false);
-    for (double s : {0.0, 0.1, 0.2, 0.3, 0.4}) first.write(frame_at(s));
-  }
-  densa::io::VtkSeriesWriter resumed(dir.path, false);
-  resumed.open_for_resume(0.2);  // checkpoint at strain 0.2: frames 3 and 4 are stale
-  EXPECT_EQ(resumed.frames_written(), 3);
-  EXPECT_FALSE(fs::exists(dir.path / "particles_000003.vtu"));
-  EXPECT_FALSE(fs::exists(dir.path / "contacts_000004.vtu"));
-  EXPECT_TRUE(fs::exists(dir.path / "box_000002.vtu"));
-  // Truncated on disk already, before any new frame.
-  EXPECT_EQ(densa::io::PvdCollection::load(dir.path / "particles.pvd").entries().size(), 3u);
-
-  resumed.write(frame_at(0.25));
-  resumed.write(frame_at(0.3));
-  EXPECT_EQ(resumed.frames_written(), 5);
-  for (const std::string kind : {"particles", "contacts", "box"}) {
-    SCOPED_TRACE(kind);
-    const auto collection = densa::io::PvdCollection::load(dir.path / (kind + ".pvd"));
-    const std::vector<double> expected = {0.0, 0.1, 0.2, 0.25, 0.3};
-    ASSERT_EQ(collection.entries().size(), expected.size());
-    for (std::size_t k = 0; k < expected.size(); ++k) {
-      EXPECT_NEAR(collection.entries()[k].timestep, expected[k], 1e-12);
-      EXPECT_EQ(collection.entries()[k].file,
-                densa::io::VtkSeriesWriter::file_name(kind, static_cast<int>(k)));
-    }
-  }
-  auto grid = read_vtu(dir.path / "particles_000003.vtu");
-  EXPECT_EQ(grid->GetFieldData()->GetArray("TimeValue")->GetComponent(0, 0), 0.25);
-}
-
-TEST(VtkOutput, ResumeKeepsTheFrameAtTheCheckpointStrain) {
-  ScratchDir dir;
-  {
-    densa::io::VtkSeriesWriter first(dir.path, false);
-    // Accumulated like a run loop does: not exactly 0.3 in binary.
-    double strain = 0.0;
-    for (int k = 0; k < 3; ++k) strain += 0.1;
-    first.write(frame_at(0.1));
-    first.write(frame_at(strain));
-    first.write(frame_at(strain + 0.1));
-    densa::io::VtkSeriesWriter resumed(dir.path, false);
-    resumed.open_for_resume(strain);
-    EXPECT_EQ(resumed.frames_written(), 2);
-  }
-}
-
-TEST(VtkOutput, ResumeWithoutCollectionsStartsAtZero) {
-  ScratchDir dir;
-  densa::io::VtkSeriesWriter writer(dir.path / "fresh", true);
-  writer.open_for_resume(5.0);
-  EXPECT_EQ(writer.frames_written(), 0);
-  writer.write(frame_at(5.1));
-  EXPECT_TRUE(fs::exists(dir.path / "fresh" / "contacts_000000.vtu"));
-  auto contacts = read_vtu(dir.path / "fresh" / "contacts_000000.vtu");
-  EXPECT_EQ(contacts->GetNumberOfCells(), 6);  // lubrication pairs included
-}
-
-TEST(VtkOutput, PvdParserAcceptsParaViewVariants) {
-  const std::string text =
-      "<?xml version=\"1.0\"?>\n<!-- <DataSet timestep=\"9\" file=\"commented.vtu\"/> -->\n"
-      "<VTKFile type='Collection' version='0.1'>\n <Collection>\n"
-      "  <DataSet part=\"0\" file=\"a&amp;b_000000.vtu\" timestep=\"0\"/>\n"
-      "  <DataSet\n   timestep = '1.5e-1'\n   group=''\n   file='x/b_000001.vtu' >\n"
-      "  </DataSet>\n"
-      "</Collection></VTKFile>\n";
-  const auto entries = densa::io::parse_pvd(text, "t.pvd");
-  ASSERT_EQ(entries.size(), 2u);
-  EXPECT_EQ(entries[0].timestep, 0.0);
-  EXPECT_EQ(entries[0].file, "a&b_000000.vtu");
-  EXPECT_EQ(entries[1].timestep, 0.15);
-  EXPECT_EQ(entries[1].file, "x/b_000001.vtu");
-  // And our own output parses back to the same entries.
-  const auto again = densa::io::parse_pvd(densa::io::format_pvd(entries), "again.pvd");
-  ASSERT_EQ(again.size(), 2u);
-  EXPECT_EQ(again[0].file, entries[0].file);
-  EXPECT_EQ(again[1].timestep, entries[1].timestep);
-}
-
-TEST(VtkOutput, PvdParserRejectsMalformedFiles) {
-  EXPECT_THROW(densa::io::parse_pvd("<VTKFile></VTKFile>", "x.pvd"), densa::InputError);
-  EXPECT_THROW(densa::io::parse_pvd("<Collection><DataSet file=\"a.vtu\"/>", "x.pvd"),
-               densa::InputError);
-  EXPECT_THROW(
-      densa::io::parse_pvd("<Collection><DataSet timestep=\"abc\" file=\"a.vtu\"/>", "x.pvd"),
-      densa::InputError);
-  EXPECT_THROW(densa::io::parse_pvd("<Collection><DataSet timestep=\"1\" file=\"a.vtu", "x.pvd"),
-               densa::InputError);
-  try {
-    densa::io::parse_pvd("<Collection>\n\n<DataSet timestep=\"1\"/>", "run/particles.pvd");
-    FAIL();
-  } catch (const densa::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("run/particles.pvd:3"), std::string::npos) << e.what();
-  }
-}
-
-TEST(VtkOutput, ResumeOnMalformedCollectionIsAnInputError) {
-  ScratchDir dir;
-  std::ofstream(dir.path / "particles.pvd") << "garbage";
-  densa::io::VtkSeriesWriter writer(dir.path, false);
-  EXPECT_THROW(writer.open_for_resume(1.0), densa::InputError);
 }

@@ -2,8 +2,6 @@
 // scratch directory, a small frame with every kind of contact, and reading files back.
 #pragma once
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -18,6 +16,7 @@
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include "io/frames.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace densa::vtk_test {
 
@@ -25,22 +24,9 @@ namespace fs = std::filesystem;
 using io::Frame;
 using io::Vec3d;
 
-// A fresh directory under the test temp dir, unique per test and process; removed afterwards.
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    path = fs::path(testing::TempDir()) /
-           ("densa_vtk_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
+// A scratch directory named densa_vtk_<test>_<pid>.
+struct ScratchDir : testing_support::ScratchDir {
+  ScratchDir() : testing_support::ScratchDir("densa_vtk_") {}
 };
 
 constexpr double box_length = 10.0;

@@ -1,7 +1,7 @@
-// Software prefetch for the force pass's irregular reads (docs/performance.md, "Prefetch").
-// Hints only: they change when data arrives, never what is computed, so results are the same
-// bits with or without them. Below the sizes where they pay (data in L2 or a warm L3) they
-// only cost instructions, so the force pass asks for them by size (engine/force_compute.cpp).
+// Software prefetch for the force pass's irregular reads (docs/performance.md, "What makes it
+// fast"). Hints only: they change when data arrives, never what is computed, so results are
+// the same bits with or without them. Below the sizes where they pay (data in L2 or a warm L3)
+// they only cost instructions, so the force pass asks for them by size (force_compute.cpp).
 #pragma once
 
 #include <unistd.h>

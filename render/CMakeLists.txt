@@ -15,6 +15,7 @@ add_library(densa_render_gl SHARED
   gl_binding_check.cpp
   image.cpp
   offscreen_renderer.cpp
+  overlay.cpp
   osmesa_context.cpp)
 target_include_directories(densa_render_gl PUBLIC ${PROJECT_SOURCE_DIR})
 # libOSMesa first: its gl* entry points must win over glvnd's libOpenGL/libGL, which VTK's

@@ -5,18 +5,14 @@
 #include <filesystem>
 #include <numbers>
 #include <stdexcept>
-#include <utility>
-#include <vector>
 
 #include <fmt/core.h>
 #include <vtkActor.h>
-#include <vtkActor2D.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCommand.h>
-#include <vtkCoordinate.h>
 #include <vtkDoubleArray.h>
 #include <vtkFloatArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -29,13 +25,9 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
-#include <vtkPolyDataMapper2D.h>
 #include <vtkProperty.h>
-#include <vtkProperty2D.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
-#include <vtkTextActor.h>
-#include <vtkTextProperty.h>
 #include <vtkTubeFilter.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
@@ -43,6 +35,7 @@
 #include "render/colormap.hpp"
 #include "render/gl_binding_check.hpp"
 #include "render/osmesa_context.hpp"
+#include "render/overlay.hpp"
 
 namespace densa::render {
 namespace {
@@ -52,34 +45,6 @@ namespace {
 constexpr double sphere_scale = 0.35;
 constexpr Rgb8 passive_colour{190, 190, 190};
 constexpr Rgb8 active_colour{40, 110, 200};
-
-// Layout of the overlay, in normalized viewport coordinates.
-constexpr double bar_x0 = 0.885, bar_x1 = 0.915, bar_y0 = 0.20, bar_y1 = 0.80;
-constexpr int bar_labels = 6;  // 0, cap/5, ..., cap
-
-// A font with Greek letters and "≥" (VTK's built-in Arial has neither).
-std::string find_unicode_font() {
-  for (const char* f :
-       {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf",
-        "/usr/share/fonts/dejavu/DejaVuSans.ttf"}) {
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(f, ec)) return f;
-  }
-  return {};
-}
-
-// ASCII stand-ins for the symbols we use, when no Unicode font is available.
-std::string ascii_fallback(std::string s) {
-  const std::pair<const char*, const char*> map[] = {
-      {"φ", "phi"}, {"τ", "tau"}, {"μ", "mu"}, {"γ", "strain"}, {"≥", ">="}};
-  for (const auto& [from, to] : map) {
-    const std::string f = from;
-    for (auto pos = s.find(f); pos != std::string::npos; pos = s.find(f, pos)) {
-      s.replace(pos, f.size(), to);
-    }
-  }
-  return s;
-}
 
 class ErrorFlag : public vtkCommand {
  public:
@@ -115,12 +80,9 @@ struct OffscreenRenderer::Impl {
   void update_chains(const ForceChainScene& scene, const RenderOptions& options, double length);
   void update_spheres(const ForceChainScene& scene, const RenderOptions& options, double length);
   void update_box(const ForceChainScene& scene);
-  void update_overlay(const ForceChainScene& scene, const RenderOptions& options);
   void update_camera(const ForceChainScene& scene, const RenderOptions& options, double length);
-  void style_text(vtkTextProperty* p, double size) const;
 
   OsmesaContext context;  // first: destroyed last
-  std::string font_file = find_unicode_font();
   vtkNew<vtkCallbackCommand> make_current;
   vtkNew<vtkCallbackCommand> is_current;
   vtkNew<vtkGenericOpenGLRenderWindow> window;
@@ -140,15 +102,7 @@ struct OffscreenRenderer::Impl {
   vtkNew<vtkPolyDataMapper> box_mapper;
   vtkNew<vtkActor> box_actor;
 
-  vtkNew<vtkTextActor> title;
-  vtkNew<vtkPolyData> bar_data;
-  vtkNew<vtkPolyDataMapper2D> bar_mapper;
-  vtkNew<vtkActor2D> bar_actor;
-  vtkNew<vtkPolyData> bar_frame_data;
-  vtkNew<vtkPolyDataMapper2D> bar_frame_mapper;
-  vtkNew<vtkActor2D> bar_frame_actor;
-  vtkNew<vtkTextActor> bar_title;
-  std::vector<vtkSmartPointer<vtkTextActor>> bar_label;
+  Overlay overlay{renderer};  // the title and the colour bar
 
   vtkNew<vtkWindowToImageFilter> grab;
   vtkNew<vtkPNGWriter> png;
@@ -228,67 +182,6 @@ OffscreenRenderer::Impl::Impl(int width, int height) : context(width, height) {
   box_actor->GetProperty()->SetLineWidth(2.0);
   renderer->AddActor(box_actor);
 
-  // Colour bar: 256 quads in normalized viewport coordinates, a frame, labels, a title.
-  vtkNew<vtkCoordinate> normalized;
-  normalized->SetCoordinateSystemToNormalizedViewport();
-  {
-    vtkNew<vtkPoints> pts;
-    vtkNew<vtkCellArray> quads;
-    vtkNew<vtkUnsignedCharArray> colours;
-    colours->SetNumberOfComponents(3);
-    for (int k = 0; k <= colormap_size; ++k) {
-      const double y = bar_y0 + (bar_y1 - bar_y0) * k / colormap_size;
-      pts->InsertNextPoint(bar_x0, y, 0.0);
-      pts->InsertNextPoint(bar_x1, y, 0.0);
-    }
-    for (vtkIdType k = 0; k < colormap_size; ++k) {
-      const vtkIdType q[4] = {2 * k, 2 * k + 1, 2 * k + 3, 2 * k + 2};
-      quads->InsertNextCell(4, q);
-      const Rgb8 c = colormap_entry(static_cast<int>(k));
-      colours->InsertNextTypedTuple(c.data());
-    }
-    bar_data->SetPoints(pts);
-    bar_data->SetPolys(quads);
-    bar_data->GetCellData()->SetScalars(colours);
-  }
-  bar_mapper->SetInputData(bar_data);
-  bar_mapper->SetTransformCoordinate(normalized);
-  bar_mapper->SetScalarModeToUseCellData();
-  bar_mapper->SetColorModeToDirectScalars();
-  bar_actor->SetMapper(bar_mapper);
-  renderer->AddActor2D(bar_actor);
-  {
-    vtkNew<vtkPoints> pts;
-    pts->InsertNextPoint(bar_x0, bar_y0, 0.0);
-    pts->InsertNextPoint(bar_x1, bar_y0, 0.0);
-    pts->InsertNextPoint(bar_x1, bar_y1, 0.0);
-    pts->InsertNextPoint(bar_x0, bar_y1, 0.0);
-    vtkNew<vtkCellArray> loop;
-    const vtkIdType ids[5] = {0, 1, 2, 3, 0};
-    loop->InsertNextCell(5, ids);
-    bar_frame_data->SetPoints(pts);
-    bar_frame_data->SetLines(loop);
-  }
-  bar_frame_mapper->SetInputData(bar_frame_data);
-  bar_frame_mapper->SetTransformCoordinate(normalized);
-  bar_frame_actor->SetMapper(bar_frame_mapper);
-  bar_frame_actor->GetProperty()->SetColor(0.0, 0.0, 0.0);
-  bar_frame_actor->GetProperty()->SetLineWidth(1.5);
-  renderer->AddActor2D(bar_frame_actor);
-  for (int k = 0; k < bar_labels; ++k) {
-    auto label = vtkSmartPointer<vtkTextActor>::New();
-    label->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    label->SetPosition(bar_x1 + 0.008, bar_y0 + (bar_y1 - bar_y0) * k / (bar_labels - 1));
-    renderer->AddActor2D(label);
-    bar_label.push_back(label);
-  }
-  bar_title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-  bar_title->SetPosition(0.5 * (bar_x0 + bar_x1), bar_y1 + 0.03);
-  renderer->AddActor2D(bar_title);
-  title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-  title->SetPosition(0.02, 0.975);
-  renderer->AddActor2D(title);
-
   // Read-back of what was just drawn (no second render), PNG with fast compression.
   grab->SetInput(window);
   grab->SetInputBufferTypeToRGB();
@@ -305,17 +198,6 @@ OffscreenRenderer::Impl::~Impl() {
   } catch (const std::exception&) {
   }
   window->Finalize();
-}
-
-void OffscreenRenderer::Impl::style_text(vtkTextProperty* p, double size) const {
-  p->SetColor(0.0, 0.0, 0.0);
-  p->SetFontSize(std::max(8, static_cast<int>(std::lround(size))));
-  if (!font_file.empty()) {
-    p->SetFontFamily(VTK_FONT_FILE);
-    p->SetFontFile(font_file.c_str());
-  } else {
-    p->SetFontFamilyToArial();
-  }
 }
 
 void OffscreenRenderer::Impl::update_chains(const ForceChainScene& scene,
@@ -416,40 +298,6 @@ void OffscreenRenderer::Impl::update_box(const ForceChainScene& scene) {
   box_actor->SetVisibility(true);
 }
 
-void OffscreenRenderer::Impl::update_overlay(const ForceChainScene& scene,
-                                             const RenderOptions& options) {
-  const double scale = context.height() / 1200.0;
-  auto text = [this](std::string s) {
-    return font_file.empty() ? ascii_fallback(std::move(s)) : s;
-  };
-
-  std::string line = options.title;
-  if (line.empty()) {
-    line = scene.label;
-    if (!line.empty()) line += "   ";
-    line += fmt::format("γ = {:.4g}", scene.strain);
-  }
-  title->SetInput(text(line).c_str());
-  style_text(title->GetTextProperty(), 30.0 * scale);
-  title->GetTextProperty()->SetJustificationToLeft();
-  title->GetTextProperty()->SetVerticalJustificationToTop();
-
-  for (int k = 0; k < bar_labels; ++k) {
-    const double value = options.cap * k / (bar_labels - 1);
-    const std::string s =
-        k + 1 == bar_labels ? fmt::format("≥ {:g}", value) : fmt::format("{:g}", value);
-    bar_label[static_cast<std::size_t>(k)]->SetInput(text(s).c_str());
-    vtkTextProperty* p = bar_label[static_cast<std::size_t>(k)]->GetTextProperty();
-    style_text(p, 24.0 * scale);
-    p->SetJustificationToLeft();
-    p->SetVerticalJustificationToCentered();
-  }
-  bar_title->SetInput("|F_c|");
-  style_text(bar_title->GetTextProperty(), 26.0 * scale);
-  bar_title->GetTextProperty()->SetJustificationToCentered();
-  bar_title->GetTextProperty()->SetVerticalJustificationToBottom();
-}
-
 void OffscreenRenderer::Impl::update_camera(const ForceChainScene& scene,
                                             const RenderOptions& options, double length) {
   const double offset = scene.box_length > 0.0 ? scene.box_offset : 0.0;
@@ -504,7 +352,7 @@ void OffscreenRenderer::Impl::draw(const ForceChainScene& scene, const RenderOpt
   update_chains(scene, options, length);
   update_spheres(scene, options, length);
   update_box(scene);
-  update_overlay(scene, options);
+  overlay.update(scene, options, context.height());
   update_camera(scene, options, length);
   window->Render();
   grab->Modified();

@@ -83,10 +83,17 @@ bool parses_in_a_probe(const fs::path& file, std::chrono::seconds limit) {
       dup2(null, STDOUT_FILENO);
       dup2(null, STDERR_FILENO);
     }
-    vtkNew<vtkXMLUnstructuredGridReader> reader;
-    vtkNew<ErrorCapture> errors;
-    parse(reader, errors, file);
-    _exit(0);  // no destructors, no atexit handlers of the parent's state
+    // The child ends here whatever VTK does: an exception out of the parser (std::length_error
+    // on some files) must not unwind into the parent's code and run it in this process.
+    int code = 0;
+    try {
+      vtkNew<vtkXMLUnstructuredGridReader> reader;
+      vtkNew<ErrorCapture> errors;
+      parse(reader, errors, file);
+    } catch (...) {
+      code = 1;
+    }
+    _exit(code);  // no destructors, no atexit handlers of the parent's state
   }
   const auto deadline = std::chrono::steady_clock::now() + limit;
   int status = 0;

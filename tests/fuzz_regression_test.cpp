@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include "engine/errors.hpp"
@@ -18,6 +19,7 @@
 #include "io/vtu_reader.hpp"
 #include "io/vtu_screen.hpp"
 #include "render/load_scene.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace densa {
 namespace {
@@ -100,10 +102,8 @@ std::size_t position_offset(const std::string& file, std::size_t i) {
 class CheckpointFuzzRegression : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("densa_fuzz_regression_{}_{}", ::getpid(),
-                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    scratch_ = std::make_unique<testing_support::ScratchDir>("densa_fuzz_regression_");
+    dir_ = scratch_->path;
     engine::Parameters p;
     p.system.n = 30;
     p.system.phi = 0.4;
@@ -116,7 +116,6 @@ class CheckpointFuzzRegression : public ::testing::Test {
     io::write_checkpoint(dir_ / "good.bin", sim, state);
     good_ = slurp(dir_ / "good.bin");
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // read_checkpoint of `bytes` (resealed): must throw InputError mentioning `what`.
   void expect_refused(std::string bytes, const std::string& what) {
@@ -130,6 +129,7 @@ class CheckpointFuzzRegression : public ::testing::Test {
     }
   }
 
+  std::unique_ptr<testing_support::ScratchDir> scratch_;
   fs::path dir_;
   std::string good_;
 };
@@ -219,9 +219,8 @@ TEST(FuzzRegression, VtuWithTwoArraysOfOneNameIsRefusedBeforeVtkSeesIt) {
 // vtkXMLDataParser::ReadCompressionHeader throws std::length_error from inside the parser and
 // the process aborts (std::terminate). Caught by the probe process of io::read_vtu.
 TEST(FuzzRegression, VtuThatCrashesVtkPastTheScreenIsRefusedByTheProbe) {
-  const fs::path dir = fs::temp_directory_path() / fmt::format("densa_vtu_probe_{}", ::getpid());
-  fs::create_directories(dir);
-  const fs::path f = dir / "contacts_000000.vtu";
+  const testing_support::ScratchDir scratch("densa_vtu_probe_");
+  const fs::path f = scratch.path / "contacts_000000.vtu";
   fs::copy_file(corpus("crash-1b8f3dba-compression-header-length-error.vtu"), f,
                 fs::copy_options::overwrite_existing);
   EXPECT_NO_THROW(io::screen_vtu(slurp(f), f.string()));  // the screen does not see it
@@ -235,7 +234,6 @@ TEST(FuzzRegression, VtuThatCrashesVtkPastTheScreenIsRefusedByTheProbe) {
   // A good file still reads (the probe lets it through).
   fs::copy_file(corpus("contacts_zlib.vtu"), f, fs::copy_options::overwrite_existing);
   EXPECT_NO_THROW(io::read_vtu(f));
-  fs::remove_all(dir);
 }
 
 TEST(FuzzRegression, VtuScreenAcceptsWhatDensaWrites) {
@@ -246,9 +244,8 @@ TEST(FuzzRegression, VtuScreenAcceptsWhatDensaWrites) {
 
 // The whole path of `densa render`: load_scene -> io::read_vtu, which screens first.
 TEST(FuzzRegression, RenderRefusesTheVtuCrashInputs) {
-  const fs::path dir =
-      fs::temp_directory_path() / fmt::format("densa_vtu_regression_{}", ::getpid());
-  fs::create_directories(dir);
+  const testing_support::ScratchDir scratch("densa_vtu_regression_");
+  const fs::path& dir = scratch.path;
   for (const char* f :
        {"crash-32437dd9-unknown-array-type.vtu", "crash-d91e3bf1-huge-block-size.vtu",
         "crash-efd2e0e7-zero-block-size.vtu", "crash-ca5acf77-array-without-type.vtu",
@@ -258,16 +255,14 @@ TEST(FuzzRegression, RenderRefusesTheVtuCrashInputs) {
     fs::copy_file(corpus(f), dir / "contacts_000000.vtu", fs::copy_options::overwrite_existing);
     EXPECT_THROW(render::load_scene(dir / "contacts_000000.vtu"), InputError) << f;
   }
-  fs::remove_all(dir);
 }
 
 // vtu_fuzzer, third session: a contacts file that VTK reads, whose line cell names a point the
 // file does not have. load_scene_file read the point (SIGSEGV in VTK's GetTuple); such a
 // segment is now skipped.
 TEST(FuzzRegression, VtuCellNamingAMissingPointIsSkippedNotRead) {
-  const fs::path dir = fs::temp_directory_path() / fmt::format("densa_vtu_points_{}", ::getpid());
-  fs::create_directories(dir);
-  const fs::path f = dir / "contacts_000000.vtu";
+  const testing_support::ScratchDir scratch("densa_vtu_points_");
+  const fs::path f = scratch.path / "contacts_000000.vtu";
   fs::copy_file(corpus("crash-df2c21fc-cell-point-out-of-range.vtu"), f,
                 fs::copy_options::overwrite_existing);
   try {
@@ -278,7 +273,6 @@ TEST(FuzzRegression, VtuCellNamingAMissingPointIsSkippedNotRead) {
   } catch (const InputError&) {
     // refusing the file is as good as skipping the segment
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -97,11 +97,10 @@ bool records_exceed_caches(std::size_t npairs) {
 // (independent across the batch, so their latencies overlap); the forces. The same arithmetic
 // as one pair at a time, so the same bits. Everything it reads repeatedly is a local copy or a
 // raw pointer, so the compiler keeps it in registers across the byte-sized state stores.
-// Thread t takes the t-th of equal contiguous ranges of pairs.
+// Thread t takes ranges t, t + T, ... of PairRanges (one each when the team is complete).
 template <bool kLubrication, bool kDetail>
 void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdwardsBox& box_ref,
                              double dt, double& max_overlap) {
-  const std::size_t npairs = pairs.size();
   const std::uint32_t* first = pairs.first().data();
   const std::uint32_t* second = pairs.second().data();
   Vec3* history = pairs.history().data();
@@ -122,11 +121,32 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
 
   const auto nt = static_cast<std::size_t>(omp_get_num_threads());
   const auto t = static_cast<std::size_t>(omp_get_thread_num());
-  const std::size_t k_begin = npairs * t / nt, k_end = npairs * (t + 1) / nt;
   const bool prefetch_partners = prefetch_partners_;
-  // Apart: zero forces and the state; a spring left from an earlier contact is erased.
+  PairSum* particle_sum = particle_sum_.data();
+  const std::uint8_t* cuts = ranges_.pair_cuts();
+  // The pair's share of its particles' sums: into the per-particle sums, in pair order, or,
+  // for a cut particle and on a detail step, as the pair's record (force on i, torque per unit
+  // radius: T_i = a_i tu, T_j = a_j tu, SPEC §1 torques).
+  auto deposit = [&](std::size_t k, std::uint32_t i, std::uint32_t j, const PairSum& s) {
+    if constexpr (kDetail) {
+      out_sum[k] = s;
+    } else {
+      const std::uint8_t cut = cuts ? cuts[k] : 0;
+      if (cut) out_sum[k] = s;
+      if (!(cut & kFirstIsCut)) {
+        particle_sum[i].force += s.force;
+        particle_sum[i].torque_unit += s.torque_unit;
+      }
+      if (!(cut & kSecondIsCut)) {
+        particle_sum[j].force -= s.force;
+        particle_sum[j].torque_unit += s.torque_unit;
+      }
+    }
+  };
+  // Apart: zero forces and the state; a spring left from an earlier contact is erased. A zero
+  // changes no sum (a sum that starts at +0 is never -0), so only records get it.
   auto apart = [&](std::size_t k) {
-    out_sum[k] = PairSum{};
+    if (kDetail || (cuts && cuts[k])) out_sum[k] = PairSum{};
     out_state[k] = kPairApart;
     if constexpr (kDetail) out_hydro[k] = Vec3{};
     Vec3& xi = history[k];
@@ -162,68 +182,73 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
       if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0) xi = Vec3{};
     }
     // T_i = -l_i n x F_t = a_i * (-(d/(a_i+a_j)) n x F_t)
-    out_sum[k] = PairSum{f_contact + f_hydro, (-g.arm_scale) * cross(g.n, f_tangential)};
+    deposit(k, i, j, PairSum{f_contact + f_hydro, (-g.arm_scale) * cross(g.n, f_tangential)});
     out_state[k] = state;
     if constexpr (kDetail) out_hydro[k] = f_hydro;
   };
 
-  if constexpr (!kLubrication) {
-    // Contact only: little work per pair and most pairs of the list apart (the skin), so one
-    // pair at a time (staging measured 20 % slower here).
-    for (std::size_t k = k_begin; k < k_end; ++k) {
-      if (prefetch_partners && k + kPrefetchAhead < k_end)
-        prefetch_partner(second, k + kPrefetchAhead, position, velocity, omega, type);
-      const std::uint32_t i = first[k], j = second[k];
-      const PairConstants& c = table[2 * (type[i] & 1) + (type[j] & 1)];
-      const PairImage img = box.minimum_image(position[i], position[j]);
-      const double d2 = norm2(img.r);
-      if (!(d2 < c.reach2)) {
-        apart(k);
-        continue;
-      }
-      const double d = std::sqrt(d2);
-      interact(k, c, img.r, d, 1.0 / d, img.y_image, false, 0.0, 0.0);
-    }
-  } else {
-    Vec3 r[kPairBatch];
-    double d2[kPairBatch], d[kPairBatch], inv_d[kPairBatch], xa[kPairBatch], ya[kPairBatch];
-    int y_image[kPairBatch], cls[kPairBatch];
-    bool lub_on[kPairBatch];
-    for (std::size_t kb = k_begin; kb < k_end; kb += kPairBatch) {
-      const std::size_t m = std::min(kPairBatch, k_end - kb);
-      // 0. ask for the partners of a batch further on
-      if (prefetch_partners) {
-        const std::size_t ahead_end = std::min(kb + kPrefetchAhead + m, k_end);
-        for (std::size_t k = kb + kPrefetchAhead; k < ahead_end; ++k)
-          prefetch_partner(second, k, position, velocity, omega, type);
-      }
-      // 1. images and squared distances
-      for (std::size_t q = 0; q < m; ++q) {
-        const std::uint32_t i = first[kb + q], j = second[kb + q];
-        cls[q] = 2 * (type[i] & 1) + (type[j] & 1);
+  // The partners' sums are written too, unless the pass writes records.
+  PairSum* const sums_out = kDetail ? nullptr : particle_sum;
+  for (std::size_t range = t; range < ranges_.ranges(); range += nt) {
+    const std::size_t k_begin = ranges_.begin(range), k_end = ranges_.end(range);
+    if constexpr (!kLubrication) {
+      // Contact only: little work per pair and most pairs of the list apart (the skin), so one
+      // pair at a time (staging measured 20 % slower here).
+      for (std::size_t k = k_begin; k < k_end; ++k) {
+        if (prefetch_partners && k + kPrefetchAhead < k_end)
+          prefetch_partner(second, k + kPrefetchAhead, position, velocity, omega, type, sums_out);
+        const std::uint32_t i = first[k], j = second[k];
+        const PairConstants& c = table[2 * (type[i] & 1) + (type[j] & 1)];
         const PairImage img = box.minimum_image(position[i], position[j]);
-        r[q] = img.r;
-        y_image[q] = img.y_image;
-        d2[q] = norm2(img.r);
-      }
-      // 2. d, 1/d and the lubrication resistances X_A, Y_A (SPEC §1 item 2) of pairs in range
-      for (std::size_t q = 0; q < m; ++q) {
-        const PairConstants& c = table[cls[q]];
-        lub_on[q] = false;
-        d[q] = inv_d[q] = xa[q] = ya[q] = 0.0;
-        if (!(d2[q] < c.reach2)) continue;
-        d[q] = std::sqrt(d2[q]);
-        inv_d[q] = 1.0 / d[q];
-        lub_on[q] = lubrication_resistances(c, d[q] - c.radius_sum, xa[q], ya[q]);
-      }
-      // 3. forces
-      for (std::size_t q = 0; q < m; ++q) {
-        const std::size_t k = kb + q;
-        const PairConstants& c = table[cls[q]];
-        if (!(d2[q] < c.reach2)) {
+        const double d2 = norm2(img.r);
+        if (!(d2 < c.reach2)) {
           apart(k);
-        } else {
-          interact(k, c, r[q], d[q], inv_d[q], y_image[q], lub_on[q], xa[q], ya[q]);
+          continue;
+        }
+        const double d = std::sqrt(d2);
+        interact(k, c, img.r, d, 1.0 / d, img.y_image, false, 0.0, 0.0);
+      }
+    } else {
+      Vec3 r[kPairBatch];
+      double d2[kPairBatch], d[kPairBatch], inv_d[kPairBatch], xa[kPairBatch], ya[kPairBatch];
+      int y_image[kPairBatch], cls[kPairBatch];
+      bool lub_on[kPairBatch];
+      for (std::size_t kb = k_begin; kb < k_end; kb += kPairBatch) {
+        const std::size_t m = std::min(kPairBatch, k_end - kb);
+        // 0. ask for the partners of a batch further on
+        if (prefetch_partners) {
+          const std::size_t ahead_end = std::min(kb + kPrefetchAhead + m, k_end);
+          for (std::size_t k = kb + kPrefetchAhead; k < ahead_end; ++k)
+            prefetch_partner(second, k, position, velocity, omega, type, sums_out);
+        }
+        // 1. images and squared distances
+        for (std::size_t q = 0; q < m; ++q) {
+          const std::uint32_t i = first[kb + q], j = second[kb + q];
+          cls[q] = 2 * (type[i] & 1) + (type[j] & 1);
+          const PairImage img = box.minimum_image(position[i], position[j]);
+          r[q] = img.r;
+          y_image[q] = img.y_image;
+          d2[q] = norm2(img.r);
+        }
+        // 2. d, 1/d and the lubrication resistances X_A, Y_A (SPEC §1 item 2) of pairs in range
+        for (std::size_t q = 0; q < m; ++q) {
+          const PairConstants& c = table[cls[q]];
+          lub_on[q] = false;
+          d[q] = inv_d[q] = xa[q] = ya[q] = 0.0;
+          if (!(d2[q] < c.reach2)) continue;
+          d[q] = std::sqrt(d2[q]);
+          inv_d[q] = 1.0 / d[q];
+          lub_on[q] = lubrication_resistances(c, d[q] - c.radius_sum, xa[q], ya[q]);
+        }
+        // 3. forces
+        for (std::size_t q = 0; q < m; ++q) {
+          const std::size_t k = kb + q;
+          const PairConstants& c = table[cls[q]];
+          if (!(d2[q] < c.reach2)) {
+            apart(k);
+          } else {
+            interact(k, c, r[q], d[q], inv_d[q], y_image[q], lub_on[q], xa[q], ya[q]);
+          }
         }
       }
     }
@@ -253,6 +278,10 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   const double runs = activity.runs_since_start(time);
   const Vec3 vorticity = box.flow_vorticity();
   const std::size_t n = p.size();
+  ranges_.update(pairs, n, n >= kParallelThreshold ? nthreads : 1);
+  if (particle_sum_.size() != n) particle_sum_.assign(n, PairSum{});
+  PairSum* particle_sum = particle_sum_.data();
+  const std::uint8_t* particle_cut = ranges_.particle_cuts();
   prefetch_partners_ = prefetch_ == PrefetchMode::on ||
                        (prefetch_ == PrefetchMode::automatic && gathers_exceed_l2(n));
   prefetch_records_ = prefetch_ == PrefetchMode::on ||
@@ -291,18 +320,26 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
     // ---- particle pass: own pairs in fixed order, one-body forces, closing kick -----------
 #pragma omp for schedule(static) reduction(&& : finite)
     for (std::size_t i = 0; i < n; ++i) {
-      if (prefetch_records && i + kRecordPrefetchAhead < n)
-        prefetch_pair_records(start.data(), incident.data(), sum, i + kRecordPrefetchAhead);
       Vec3 f{}, t{};
-      for (std::uint32_t e = start[i]; e < start[i + 1]; ++e) {
-        const std::uint32_t entry = incident[e];
-        const PairSum& s = sum[entry >> 1];
-        if (entry & 1U) {
-          f -= s.force;
-        } else {
-          f += s.force;
+      if (!detail && !(particle_cut && particle_cut[i])) {
+        // Added up in the pair pass, in pair order; cleared for the next evaluation.
+        f = particle_sum[i].force;
+        t = particle_sum[i].torque_unit;
+        particle_sum[i] = PairSum{};
+      } else {
+        // From the records, in pair order: the same sum.
+        if (prefetch_records && detail && i + kRecordPrefetchAhead < n)
+          prefetch_pair_records(start.data(), incident.data(), sum, i + kRecordPrefetchAhead);
+        for (std::uint32_t e = start[i]; e < start[i + 1]; ++e) {
+          const std::uint32_t entry = incident[e];
+          const PairSum& s = sum[entry >> 1];
+          if (entry & 1U) {
+            f -= s.force;
+          } else {
+            f += s.force;
+          }
+          t += s.torque_unit;
         }
-        t += s.torque_unit;
       }
       const double a = p.radius[i];
       t *= a;

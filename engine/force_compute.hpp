@@ -1,10 +1,14 @@
 // Evaluates every force of SPEC §1 for the current positions and (half-step) velocities, in one
 // parallel region:
-// 1. pair pass, over pairs, into PairForces (lubrication, contact + history);
-// 2. particle pass, over particles: each sums its own pairs in a fixed order, then adds its
-//    one-body forces (Stokes drag, activity) and, when asked, takes the closing half kick of
-//    velocity Verlet (u += dt/2 F/m, w += dt/2 T/I) while the sums are still in registers.
-// No atomics: the result is bitwise the same for any thread count.
+// 1. pair pass, over pairs (thread r takes the r-th of PairRanges' contiguous ranges):
+//    lubrication, contact + history. Each pair adds its force and torque, in pair order, to
+//    per-particle sums; the particles that two ranges share (PairRanges: "cut"), and every
+//    particle on a step that records the detail, get per-pair records in PairForces instead;
+// 2. particle pass, over particles: each takes its sum (or sums its records in pair order, the
+//    same order), then adds its one-body forces (Stokes drag, activity) and, when asked, takes
+//    the closing half kick of velocity Verlet (u += dt/2 F/m, w += dt/2 T/I) while the sums are
+//    still in registers.
+// No atomics: the result is bitwise the same for any thread count, and with or without detail.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +18,7 @@
 #include "engine/pair_forces.hpp"
 #include "engine/pair_kernels.hpp"
 #include "engine/pair_list.hpp"
+#include "engine/pair_ranges.hpp"
 #include "engine/parameters.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/prefetch.hpp"
@@ -51,6 +56,8 @@ class ForceCompute {
   // pair records (by size under PrefetchMode::automatic).
   bool prefetched_partners() const { return prefetch_partners_; }
   bool prefetched_records() const { return prefetch_records_; }
+  // Particles whose pairs two threads share at the last evaluation (PairRanges).
+  std::size_t cut_particles() const { return ranges_.cut_particles(); }
   double drag_coefficient(double radius) const;             // 6 pi eta a
   double rotational_drag_coefficient(double radius) const;  // 8 pi eta a^3
 
@@ -70,6 +77,10 @@ class ForceCompute {
   bool prefetch_partners_ = false, prefetch_records_ = false;
   double viscosity_ = 0.1;
   PairForces pair_forces_;
+  PairRanges ranges_;
+  // Per particle: the pair forces and torques per unit radius added in the pair pass (zero
+  // between evaluations: the particle pass takes and clears them).
+  std::vector<PairSum> particle_sum_;
   PairConstants constants_[2][2];  // by size class (type & 1) of i and j
   std::int64_t table_build_ = -1;
   void refresh_constants(const ParticleStore& particles);

@@ -1,12 +1,15 @@
 // Per-pair results of the last force evaluation, indexed like the pair list.
-// - `sum` and `state` are written at every evaluation. `sum` holds what the per-particle pass
-//   needs, side by side in one 48-byte record (one or two cache lines per pair at any N): the
-//   force on i and the torque per unit radius; zero for a pair that is apart.
+// - `state` is written at every evaluation.
+// - `sum` is the pair's record, what the per-particle pass sums for a particle: the force on i
+//   and the torque per unit radius, side by side in 48 bytes; zero for a pair that is apart. It
+//   is written for every pair when the evaluation records the detail, and otherwise only for
+//   the pairs of particles that two threads share (PairRanges): the others' pairs add straight
+//   into per-particle sums (ForceCompute), which saves the records' memory traffic.
 // - `hydro`, the lubrication part, is written only when the evaluation was asked to record
-//   the detail (Simulation::set_pair_detail); `detail` says whether it belongs to the last
-//   evaluation. The contact part is not stored: it follows from the positions and the springs
-//   (ForceCompute::contact_forces), which is what keeps a 10^6-particle run under 1 KiB per
-//   particle (docs/performance.md).
+//   the detail (Simulation::set_pair_detail); `detail` says whether `sum` and `hydro` belong to
+//   the last evaluation. The contact part is not stored: it follows from the positions and the
+//   springs (ForceCompute::contact_forces), which is what keeps a 10^6-particle run under 1 KiB
+//   per particle (docs/performance.md).
 #pragma once
 
 #include <cstdint>
@@ -33,7 +36,7 @@ struct PairForces {
   std::vector<PairSum> sum;
   std::vector<std::uint8_t> state;
   std::vector<Vec3> hydro;  // lubrication force on i (squeeze + shear, zero when apart);
-                            // valid when `detail`
+                            // valid when `detail`, like `sum`
   bool detail = false;
 
   void resize(std::size_t n, bool with_detail) {

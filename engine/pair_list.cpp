@@ -91,6 +91,7 @@ void PairList::remap(const std::vector<std::uint32_t>& order) {
 }
 
 void PairList::build_incidence(std::size_t n) {
+  ++revision_;
   incident_start_.assign(n + 1, 0);
   for (std::size_t k = 0; k < i_.size(); ++k) {
     ++incident_start_[i_[k] + 1];

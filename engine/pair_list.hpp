@@ -41,6 +41,9 @@ class PairList {
   const std::vector<std::uint32_t>& incident() const { return incident_; }
 
   std::int64_t builds() const { return builds_; }
+  // Changes whenever the pairs or their incidence change (build, remap, assign): what is
+  // derived from the list (PairRanges) is recomputed when it differs.
+  std::uint64_t revision() const { return revision_; }
 
   // Replace the whole list (checkpoint restore); rebuilds the incidence lists.
   void assign(std::vector<std::uint32_t> i, std::vector<std::uint32_t> j, std::vector<Vec3> xi,
@@ -58,6 +61,7 @@ class PairList {
   std::vector<std::uint32_t> incident_start_, incident_;
   std::vector<std::uint32_t> count_;
   std::int64_t builds_ = 0;
+  std::uint64_t revision_ = 0;
 };
 
 }  // namespace densa::engine

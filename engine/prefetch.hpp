@@ -31,16 +31,23 @@ inline std::size_t l2_cache_bytes() {
   return bytes;
 }
 
-// The pair loop's gathers of the second particle j of pair k: position, velocity, spin, type.
-// Its partners come from the neighbouring cells, far apart in memory once the state is larger
-// than L2, and the hardware prefetcher does not follow them.
+// The pair loop's gathers of the second particle j of pair k: position, velocity, spin, type,
+// and (when not null) both lines of its pair-force sum, which the loop adds to. Its partners
+// come from the neighbouring cells, far apart in memory once the state is larger than L2, and
+// the hardware prefetcher does not follow them.
 inline void prefetch_partner(const std::uint32_t* second, std::size_t k, const Vec3* position,
-                             const Vec3* velocity, const Vec3* omega, const std::int32_t* type) {
+                             const Vec3* velocity, const Vec3* omega, const std::int32_t* type,
+                             const PairSum* sums) {
   const std::uint32_t j = second[k];
   __builtin_prefetch(&position[j]);
   __builtin_prefetch(&velocity[j]);
   __builtin_prefetch(&omega[j]);
   __builtin_prefetch(&type[j]);
+  if (sums) {
+    const char* sum = reinterpret_cast<const char*>(&sums[j]);
+    __builtin_prefetch(sum, 1);
+    __builtin_prefetch(sum + sizeof(PairSum) - 1, 1);
+  }
 }
 
 // The per-particle pass's reads of particle i's pair records: both cache lines of each

@@ -177,18 +177,20 @@ void Simulation::rebuild_neighbors() {
 void Simulation::check_health(const ForceStats& s) {
   if (s.finite && s.max_overlap <= params_.run.max_overlap) return;
   // Find the offending pair for the diagnostic (serial, only on failure): the largest overlap
-  // from the positions, or the first non-finite pair sum.
+  // from the positions, or the first non-finite pair record. Without the detail the pairs kept
+  // no records; a non-finite force is then reported by the first particle that has one.
   const auto& pf = forces_.pair_forces();
+  const auto& p = particles_;
   std::int64_t worst = -1;
   double worst_overlap = -1.0;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     if (pf.state[k] == kPairApart) continue;
     const auto i = pairs_.first()[k], j = pairs_.second()[k];
-    const double ai = particles_.radius[i], aj = particles_.radius[j];
-    const double d = norm(box_.minimum_image(particles_.position[i], particles_.position[j]).r);
+    const double ai = p.radius[i], aj = p.radius[j];
+    const double d = norm(box_.minimum_image(p.position[i], p.position[j]).r);
     const double ov = (ai + aj - d) / std::min(ai, aj);
     const Vec3& f = pf.sum[k].force;
-    const bool bad = !std::isfinite(f.x + f.y + f.z);
+    const bool bad = pf.detail && !std::isfinite(f.x + f.y + f.z);
     if (bad || ov > worst_overlap) {
       worst_overlap = bad ? 1e300 : ov;
       worst = static_cast<std::int64_t>(k);
@@ -199,10 +201,20 @@ void Simulation::check_health(const ForceStats& s) {
   if (worst >= 0) {
     const auto k = static_cast<std::size_t>(worst);
     const auto i = pairs_.first()[k], j = pairs_.second()[k];
-    const Vec3 ri = particles_.position[i], rj = particles_.position[j];
+    const Vec3 ri = p.position[i], rj = p.position[j];
     pair =
         fmt::format("particles {} and {} at ({:.6g}, {:.6g}, {:.6g}) and ({:.6g}, {:.6g}, {:.6g})",
-                    particles_.id[i], particles_.id[j], ri.x, ri.y, ri.z, rj.x, rj.y, rj.z);
+                    p.id[i], p.id[j], ri.x, ri.y, ri.z, rj.x, rj.y, rj.z);
+  }
+  if (!s.finite && !pf.detail) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3 f = p.force[i], t = p.torque[i];
+      if (std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z)) continue;
+      const Vec3 r = p.position[i];
+      throw PhysicsError(fmt::format(
+          "non-finite force at step {} (strain {:.6g}) on particle {} at ({:.6g}, {:.6g}, {:.6g})",
+          step_, strain(), p.id[i], r.x, r.y, r.z));
+    }
   }
   if (!s.finite)
     throw PhysicsError(fmt::format("non-finite force at step {} (strain {:.6g}); worst pair: {}",

@@ -31,10 +31,16 @@ struct State {
   double eta_r;
 };
 
-State run(int threads, int steps) {
+// detail: every step records the per-pair detail, so its pair forces go through per-pair
+// records; without it they are added straight into per-particle sums, except for the particles
+// that two threads share (engine/pair_ranges.hpp). Both must give the same bits.
+State run(int threads, int steps, bool detail = true) {
   omp_set_num_threads(threads);
   engine::Simulation sim(small_active_system());
+  sim.set_pair_detail(detail);
   sim.run_steps(steps);
+  sim.set_pair_detail(true);
+  sim.step();
   State s{sim.particles().position, sim.particles().velocity, sim.particles().omega,
           engine::compute_thermo(sim).eta_r};
   return s;
@@ -46,11 +52,13 @@ bool bitwise_equal(const std::vector<engine::Vec3>& a, const std::vector<engine:
 
 TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalTrajectories) {
   const State one = run(1, 1500);
-  const State two = run(2, 1500);
-  EXPECT_TRUE(bitwise_equal(one.position, two.position));
-  EXPECT_TRUE(bitwise_equal(one.velocity, two.velocity));
-  EXPECT_TRUE(bitwise_equal(one.omega, two.omega));
-  EXPECT_EQ(one.eta_r, two.eta_r);
+  for (const auto& [threads, detail] : {std::pair{2, true}, {1, false}, {2, false}, {3, false}}) {
+    const State other = run(threads, 1500, detail);
+    EXPECT_TRUE(bitwise_equal(one.position, other.position)) << threads << detail;
+    EXPECT_TRUE(bitwise_equal(one.velocity, other.velocity)) << threads << detail;
+    EXPECT_TRUE(bitwise_equal(one.omega, other.omega)) << threads << detail;
+    EXPECT_EQ(one.eta_r, other.eta_r) << threads << detail;
+  }
 }
 
 // Software prefetch is a hint: forced on or off, with 1 or 2 threads, the run is the same to the
@@ -66,7 +74,12 @@ TEST(Determinism, PrefetchOnOrOffGivesTheSameRun) {
       p.run.prefetch = prefetch;
       engine::Simulation sim(p);
       EXPECT_EQ(sim.forces().prefetch(), engine::prefetch_mode_from(prefetch));
-      sim.run_steps(400);
+      // Half the steps through the per-pair records, half through the per-particle sums.
+      sim.run_steps(200);
+      sim.set_pair_detail(false);
+      sim.run_steps(199);
+      sim.set_pair_detail(true);
+      sim.run_steps(1);
       return State{sim.particles().position, sim.particles().velocity, sim.particles().omega,
                    engine::compute_thermo(sim).eta_r};
     };

@@ -1,0 +1,47 @@
+// How the pair pass splits the pair list between threads, and which particles that split cuts
+// (docs/performance.md, "What makes it fast"). The pair list is cut into R contiguous ranges of
+// pairs, range r for thread r. The pair pass adds each pair's force and torque straight into
+// per-particle sums, in pair order, for every particle whose pairs all lie in one range: one
+// thread adds to it, in the order of the list, so the sum is bitwise the one the incidence
+// order gives. A particle whose pairs straddle two ranges ("cut") would be added to by two
+// threads; its pairs write per-pair records instead, and it sums them after the pass, in the
+// same pair order. With one range no particle is cut.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "engine/pair_list.hpp"
+
+namespace densa::engine {
+
+enum PairCut : std::uint8_t {
+  kFirstIsCut = 1,   // pair k's first particle sums its records
+  kSecondIsCut = 2,  // pair k's second particle sums its records
+};
+
+class PairRanges {
+ public:
+  // Splits `pairs` into `ranges` ranges (at least 1) and finds the cut particles; a no-op when
+  // neither the list (its revision) nor the count changed since the last call.
+  void update(const PairList& pairs, std::size_t n_particles, std::size_t ranges);
+
+  std::size_t ranges() const { return ranges_; }
+  std::size_t begin(std::size_t r) const { return npairs_ * r / ranges_; }
+  std::size_t end(std::size_t r) const { return npairs_ * (r + 1) / ranges_; }
+  // Per pair, kFirstIsCut | kSecondIsCut; nullptr when there is one range (nothing is cut).
+  const std::uint8_t* pair_cuts() const { return ranges_ > 1 ? pair_cut_.data() : nullptr; }
+  // Per particle, 1 when it is cut; nullptr when there is one range.
+  const std::uint8_t* particle_cuts() const { return ranges_ > 1 ? particle_cut_.data() : nullptr; }
+  std::size_t cut_particles() const { return cut_count_; }
+
+ private:
+  std::size_t range_of(std::size_t k) const;
+
+  std::size_t ranges_ = 1, npairs_ = 0, n_ = 0, cut_count_ = 0;
+  std::uint64_t revision_ = ~std::uint64_t{0};
+  std::vector<std::uint8_t> pair_cut_, particle_cut_;
+};
+
+}  // namespace densa::engine

@@ -1,0 +1,104 @@
+// PairRanges against a brute-force reading of the pair list: a particle is cut exactly when
+// its pairs lie in more than one of the ranges, and each pair's flags name its cut particles.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "engine/pair_ranges.hpp"
+#include "tests/test_helpers.hpp"
+
+namespace densa {
+namespace {
+
+engine::PairList random_list(std::size_t n, double L, unsigned seed, engine::ParticleStore& store) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, L);
+  std::vector<testing_support::Sphere> s(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    s[k].position = {u(rng), u(rng), u(rng)};
+    s[k].radius = (k % 2) ? 1.4 : 1.0;
+  }
+  store = testing_support::make_store(s, 1.0);
+  engine::PairList list;
+  list.build(store, engine::LeesEdwardsBox(L, 0.0), engine::PairCutoff{0.5, 0.2}, 1.4);
+  return list;
+}
+
+TEST(PairRanges, CutParticlesAreThoseWhosePairsLieInTwoRanges) {
+  engine::ParticleStore store;
+  const engine::PairList list = random_list(600, 18.0, 7, store);
+  ASSERT_GT(list.size(), 1000u);
+  for (std::size_t ranges : {1u, 2u, 3u, 7u}) {
+    engine::PairRanges pr;
+    pr.update(list, store.size(), ranges);
+    ASSERT_EQ(pr.ranges(), ranges);
+    // The ranges tile the list.
+    EXPECT_EQ(pr.begin(0), 0u);
+    EXPECT_EQ(pr.end(ranges - 1), list.size());
+    for (std::size_t r = 1; r < ranges; ++r) EXPECT_EQ(pr.begin(r), pr.end(r - 1));
+    // Brute force: the set of ranges each particle's pairs fall in.
+    std::vector<std::set<std::size_t>> in(store.size());
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      std::size_t r = 0;
+      while (!(pr.begin(r) <= k && k < pr.end(r))) ++r;
+      in[list.first()[k]].insert(r);
+      in[list.second()[k]].insert(r);
+    }
+    std::size_t cut = 0;
+    for (std::size_t i = 0; i < store.size(); ++i) {
+      const bool expect_cut = in[i].size() > 1;
+      cut += expect_cut;
+      if (ranges == 1) {
+        EXPECT_EQ(pr.particle_cuts(), nullptr);
+      } else {
+        EXPECT_EQ(pr.particle_cuts()[i] != 0, expect_cut) << "particle " << i;
+      }
+    }
+    EXPECT_EQ(pr.cut_particles(), cut);
+    if (ranges == 1) {
+      EXPECT_EQ(cut, 0u);
+      EXPECT_EQ(pr.pair_cuts(), nullptr);
+      continue;
+    }
+    EXPECT_GT(cut, 0u) << ranges;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::uint8_t want =
+          static_cast<std::uint8_t>((in[list.first()[k]].size() > 1 ? engine::kFirstIsCut : 0) |
+                                    (in[list.second()[k]].size() > 1 ? engine::kSecondIsCut : 0));
+      EXPECT_EQ(pr.pair_cuts()[k], want) << "pair " << k;
+    }
+  }
+}
+
+// What PairRanges derives is recomputed when the list changes, not only when its size does.
+TEST(PairRanges, FollowsARebuiltList) {
+  engine::ParticleStore store;
+  engine::PairList list = random_list(400, 15.0, 11, store);
+  engine::PairRanges pr;
+  pr.update(list, store.size(), 2);
+  const std::vector<std::uint8_t> before(pr.particle_cuts(), pr.particle_cuts() + store.size());
+  // Reverse the store: the same pairs under other indices.
+  std::vector<std::uint32_t> order(store.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    order[k] = static_cast<std::uint32_t>(order.size() - 1 - k);
+  store.permute(order);
+  list.remap(order);
+  list.build(store, engine::LeesEdwardsBox(15.0, 0.0), engine::PairCutoff{0.5, 0.2}, 1.4);
+  pr.update(list, store.size(), 2);
+  std::vector<std::set<std::size_t>> in(store.size());
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::size_t r = k < pr.end(0) ? 0 : 1;
+    in[list.first()[k]].insert(r);
+    in[list.second()[k]].insert(r);
+  }
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < store.size(); ++i) {
+    EXPECT_EQ(pr.particle_cuts()[i] != 0, in[i].size() > 1) << i;
+    differ += (pr.particle_cuts()[i] != 0) != (before[i] != 0);
+  }
+  EXPECT_GT(differ, 0u);
+}
+
+}  // namespace
+}  // namespace densa

@@ -7,6 +7,17 @@
 namespace densa::engine {
 
 namespace {
+// Which of i and j lists the pair (each pair is listed once, in its owner's run): the one from
+// which the other lies less than half the store ahead, cyclically. Pairs inside the store's
+// index range go to the lower index; the pairs across the periodic boundary of the sort's
+// slowest axis (first cells with last cells) go to the particle in the last cells. With the
+// list cut into per-thread ranges, each cut then takes one boundary's pairs, not both
+// (docs/performance.md: the second thread summed every cut particle).
+bool lists_pair(std::size_t i, std::size_t j, std::size_t n) {
+  const std::size_t ahead = (j + n - i) % n, behind = n - ahead;
+  return ahead != 0 && (ahead < behind || (ahead == behind && i < j));
+}
+
 std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
   if (a > b) std::swap(a, b);
   return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
@@ -37,7 +48,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     const Vec3 ri = p.position[i];
     const double ai = p.radius[i];
     cells_.for_each_candidate(ri, box, [&](std::uint32_t j) {
-      if (j <= i) return;
+      if (!lists_pair(i, j, n)) return;
       const double rc = cutoff.list_distance(ai, p.radius[j]);
       const Vec3 d = box.minimum_image(ri, p.position[j]).r;
       if (norm2(d) < rc * rc) emit(j);

@@ -1,7 +1,9 @@
 // The Verlet half list of interacting pairs with its per-pair contact history, and the
 // incidence lists that let every particle sum its own pairs in a fixed order (no atomics,
-// results independent of the thread count). History (the tangential spring xi) is keyed by
-// particle ids, so it survives rebuilds, sorting and periodic wrapping.
+// results independent of the thread count). Pairs are grouped by the particle that lists them
+// (first), in store order; each pair is listed by the particle from which the other lies less
+// than half the store ahead, cyclically (pair_list.cpp). History (the tangential spring xi) is
+// keyed by particle ids, so it survives rebuilds, sorting and periodic wrapping.
 #pragma once
 
 #include <cstdint>

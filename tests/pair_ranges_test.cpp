@@ -5,6 +5,7 @@
 #include <random>
 #include <set>
 
+#include "engine/cell_list.hpp"
 #include "engine/pair_ranges.hpp"
 #include "tests/test_helpers.hpp"
 
@@ -98,6 +99,31 @@ TEST(PairRanges, FollowsARebuiltList) {
     differ += (pr.particle_cuts()[i] != 0) != (before[i] != 0);
   }
   EXPECT_GT(differ, 0u);
+}
+
+// On a spatially sorted store (as the run keeps it) two ranges have two seams: where the first
+// range's cells meet the second's, and across the periodic boundary. The pair list gives each
+// seam's pairs to a different range, so each thread sums the cut particles of one seam: both
+// halves of the store hold cut particles, in like numbers.
+TEST(PairRanges, EachHalfOfASortedStoreHoldsTheCutParticlesOfOneSeam) {
+  const double L = 24.0;
+  engine::ParticleStore store;
+  random_list(1500, L, 5, store);
+  const engine::LeesEdwardsBox box(L, 0.0);
+  engine::CellList cells;
+  cells.build(store.position, box, 3.7);
+  store.permute(cells.sorted());
+  engine::PairList list;
+  list.build(store, box, engine::PairCutoff{0.5, 0.2}, 1.4);
+  engine::PairRanges pr;
+  pr.update(list, store.size(), 2);
+  std::size_t cut[2] = {0, 0};
+  for (std::size_t i = 0; i < store.size(); ++i)
+    if (pr.particle_cuts()[i]) ++cut[i < store.size() / 2 ? 0 : 1];
+  EXPECT_GT(cut[0], 20u);
+  EXPECT_GT(cut[1], 20u);
+  EXPECT_LT(cut[0], 2 * cut[1]);
+  EXPECT_LT(cut[1], 2 * cut[0]);
 }
 
 }  // namespace

@@ -99,6 +99,7 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
                        pair_s > 0 ? static_cast<double>(sim.pairs().size()) * steps / pair_s : 0.0},
                       {"neighbor_builds", sim.neighbor_builds() - builds_before},
                       {"load_imbalance", sim.forces().pair_load_imbalance()},
+                      {"pair_shares", sim.forces().pair_shares()},
                       {"peak_rss_mib", peak_rss_mib()},
                       {"kernels",
                        {{"neighbor", now.neighbor - before.neighbor},

@@ -1,6 +1,7 @@
 #include "app/run_loop.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <omp.h>
 
 #include <cmath>
@@ -52,6 +53,9 @@ void print_end_summary(std::ostream& log, const io::RunTimings& t, const nlohman
                      t.neighbor_builds);
   log << fmt::format("Load imbalance of the pair pass between threads: {:.1f} %\n",
                      100.0 * t.load_imbalance);
+  if (t.pair_shares.size() > 1)
+    log << fmt::format("Pair list split between threads: {:.3f} (rebalanced {} times)\n",
+                       fmt::join(t.pair_shares, " / "), t.pair_rebalances);
   log << fmt::format("Prefetch ({}): partners {}, pair records {}\n", t.prefetch,
                      t.prefetch_partners ? "on" : "off", t.prefetch_records ? "on" : "off");
   log << "Section  |   time (s) |  %total\n";
@@ -185,6 +189,8 @@ int run_loop(RunContext& ctx) {
   t.threads = ctx.threads;
   t.neighbor_builds = sim.neighbor_builds() - builds_before;
   t.load_imbalance = sim.forces().pair_load_imbalance();
+  t.pair_shares = sim.forces().pair_shares();
+  t.pair_rebalances = sim.forces().pair_rebalances();
   t.prefetch = p.run.prefetch;
   t.prefetch_partners = sim.forces().prefetched_partners();
   t.prefetch_records = sim.forces().prefetched_records();

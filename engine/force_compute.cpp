@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "engine/errors.hpp"
 #include "engine/prefetch.hpp"
@@ -79,6 +80,10 @@ constexpr std::size_t kPrefetchAhead = 64;
 // 7 MB of records, where it was neutral, and 10^5, 24 MB, where the pass took 0.70 of its
 // time; 0.72-0.76 at 10^6; +20 % at 10^4, where the records are still in a cache).
 constexpr std::size_t kRecordPrefetchAhead = 4;
+// The pair pass rebalances its threads' shares (PairRanges::rebalance) over windows of this
+// many evaluations, when the slowest thread was more than this fraction behind the mean.
+constexpr int kBalanceWindow = 20;
+constexpr double kBalanceTolerance = 0.03;
 
 namespace {
 
@@ -279,6 +284,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   const Vec3 vorticity = box.flow_vorticity();
   const std::size_t n = p.size();
   ranges_.update(pairs, n, n >= kParallelThreshold ? nthreads : 1);
+  if (range_seconds_.size() != ranges_.ranges()) range_seconds_.assign(ranges_.ranges(), 0.0);
   if (particle_sum_.size() != n) particle_sum_.assign(n, PairSum{});
   PairSum* particle_sum = particle_sum_.data();
   const std::uint8_t* particle_cut = ranges_.particle_cuts();
@@ -309,8 +315,12 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
         pair_pass<false, false>(p, pairs, box, dt, thread_max_overlap);
       }
     }
-    thread_pair_seconds_[static_cast<std::size_t>(omp_get_thread_num())] +=
-        omp_get_wtime() - busy_from;
+    const double busy = omp_get_wtime() - busy_from;
+    const auto me = static_cast<std::size_t>(omp_get_thread_num());
+    thread_pair_seconds_[me] += busy;
+    // One range per thread (the whole team): the busy time is that range's.
+    if (static_cast<std::size_t>(omp_get_num_threads()) == ranges_.ranges())
+      range_seconds_[me] += busy;
 #pragma omp critical(densa_max_overlap)
     if (thread_max_overlap > max_overlap) max_overlap = thread_max_overlap;
 #pragma omp barrier
@@ -318,50 +328,65 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
     t1 = omp_get_wtime();
 
     // ---- particle pass: own pairs in fixed order, one-body forces, closing kick -----------
-#pragma omp for schedule(static) reduction(&& : finite)
-    for (std::size_t i = 0; i < n; ++i) {
-      Vec3 f{}, t{};
-      if (!detail && !(particle_cut && particle_cut[i])) {
-        // Added up in the pair pass, in pair order; cleared for the next evaluation.
-        f = particle_sum[i].force;
-        t = particle_sum[i].torque_unit;
-        particle_sum[i] = PairSum{};
-      } else {
-        // From the records, in pair order: the same sum.
-        if (prefetch_records && detail && i + kRecordPrefetchAhead < n)
-          prefetch_pair_records(start.data(), incident.data(), sum, i + kRecordPrefetchAhead);
-        for (std::uint32_t e = start[i]; e < start[i + 1]; ++e) {
-          const std::uint32_t entry = incident[e];
-          const PairSum& s = sum[entry >> 1];
-          if (entry & 1U) {
-            f -= s.force;
-          } else {
-            f += s.force;
+    // Each thread finishes the particles its pair ranges list first, whose sums it holds.
+    bool thread_finite = true;
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    for (std::size_t range = me; range < ranges_.ranges(); range += team)
+      for (std::size_t i = ranges_.particle_begin(range); i < ranges_.particle_end(range); ++i) {
+        Vec3 f{}, t{};
+        if (!detail && !(particle_cut && particle_cut[i])) {
+          // Added up in the pair pass, in pair order; cleared for the next evaluation.
+          f = particle_sum[i].force;
+          t = particle_sum[i].torque_unit;
+          particle_sum[i] = PairSum{};
+        } else {
+          // From the records, in pair order: the same sum.
+          if (prefetch_records && detail && i + kRecordPrefetchAhead < n)
+            prefetch_pair_records(start.data(), incident.data(), sum, i + kRecordPrefetchAhead);
+          for (std::uint32_t e = start[i]; e < start[i + 1]; ++e) {
+            const std::uint32_t entry = incident[e];
+            const PairSum& s = sum[entry >> 1];
+            if (entry & 1U) {
+              f -= s.force;
+            } else {
+              f += s.force;
+            }
+            t += s.torque_unit;
           }
-          t += s.torque_unit;
         }
+        const double a = p.radius[i];
+        t *= a;
+        // Stokes drag F = 6 pi eta a (U(r) - u), T = 8 pi eta a^3 (Omega - w)  (SPEC §1 item 1)
+        f += drag_coefficient(a) * (box.flow_velocity(p.position[i]) - p.velocity[i]);
+        t += rotational_drag_coefficient(a) * (vorticity - p.omega[i]);
+        // Activity F_a e_i (SPEC §1 item 4)
+        if (active_on && p.active[i]) f += fa * activity.run_direction(p.id[i], runs, p.tumble[i]);
+        f += p.external_force[i];
+        p.force[i] = f;
+        p.torque[i] = t;
+        // Closing half kick of velocity Verlet (SPEC §1 "Dynamics"), while f and t are at hand.
+        if (half_kick > 0.0) {
+          p.velocity[i] += (half_kick / p.mass[i]) * f;
+          p.omega[i] += (half_kick / p.inertia[i]) * t;
+        }
+        thread_finite = thread_finite && std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
       }
-      const double a = p.radius[i];
-      t *= a;
-      // Stokes drag F = 6 pi eta a (U(r) - u), T = 8 pi eta a^3 (Omega - w)  (SPEC §1 item 1)
-      f += drag_coefficient(a) * (box.flow_velocity(p.position[i]) - p.velocity[i]);
-      t += rotational_drag_coefficient(a) * (vorticity - p.omega[i]);
-      // Activity F_a e_i (SPEC §1 item 4)
-      if (active_on && p.active[i]) f += fa * activity.run_direction(p.id[i], runs, p.tumble[i]);
-      f += p.external_force[i];
-      p.force[i] = f;
-      p.torque[i] = t;
-      // Closing half kick of velocity Verlet (SPEC §1 "Dynamics"), while f and t are at hand.
-      if (half_kick > 0.0) {
-        p.velocity[i] += (half_kick / p.mass[i]) * f;
-        p.omega[i] += (half_kick / p.inertia[i]) * t;
-      }
-      finite = finite && std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
-    }
+#pragma omp critical(densa_finite)
+    finite = finite && thread_finite;
   }
   const double t2 = omp_get_wtime();
   pair_seconds += t1 - t0;
   reduce_seconds += t2 - t1;
+  // Every kBalanceWindow evaluations, move the threads' shares of the pairs towards their
+  // speeds when the slowest range was kBalanceTolerance behind the mean (PairRanges).
+  if (++balance_window_ == kBalanceWindow) {
+    const double mean = std::accumulate(range_seconds_.begin(), range_seconds_.end(), 0.0) /
+                        static_cast<double>(range_seconds_.size());
+    const double slowest = *std::max_element(range_seconds_.begin(), range_seconds_.end());
+    if (mean > 0.0 && slowest > (1.0 + kBalanceTolerance) * mean) ranges_.rebalance(range_seconds_);
+    range_seconds_.assign(range_seconds_.size(), 0.0);
+    balance_window_ = 0;
+  }
 
   ForceStats stats;
   stats.max_overlap = max_overlap;

@@ -58,6 +58,11 @@ class ForceCompute {
   bool prefetched_records() const { return prefetch_records_; }
   // Particles whose pairs two threads share at the last evaluation (PairRanges).
   std::size_t cut_particles() const { return ranges_.cut_particles(); }
+  // The threads' shares of the pair list, and how often they were rebalanced (PairRanges).
+  const std::vector<double>& pair_shares() const { return ranges_.shares(); }
+  std::int64_t pair_rebalances() const { return ranges_.rebalances(); }
+  // Tests and benchmarks: start the following evaluations from these shares.
+  void set_pair_shares(std::vector<double> shares) { ranges_.set_shares(std::move(shares)); }
   double drag_coefficient(double radius) const;             // 6 pi eta a
   double rotational_drag_coefficient(double radius) const;  // 8 pi eta a^3
 
@@ -88,6 +93,8 @@ class ForceCompute {
   void pair_pass(ParticleStore& particles, PairList& pairs, const LeesEdwardsBox& box, double dt,
                  double& max_overlap);
   std::vector<double> thread_pair_seconds_;
+  std::vector<double> range_seconds_;  // per range, in the current balance window
+  int balance_window_ = 0;
 };
 
 }  // namespace densa::engine

@@ -1,25 +1,77 @@
 #include "engine/pair_ranges.hpp"
 
+#include <algorithm>
+#include <numeric>
+
 namespace densa::engine {
 
+namespace {
+// No range below this fraction of an equal share: a thread that was slow for a while still
+// gets work, and comes back when it is fast again.
+constexpr double kMinShareOfEqual = 0.25;
+}  // namespace
+
 std::size_t PairRanges::range_of(std::size_t k) const {
-  std::size_t r = k * ranges_ / npairs_;
-  while (r + 1 < ranges_ && k >= end(r)) ++r;
-  while (r > 0 && k < begin(r)) --r;
-  return r;
+  // bounds_[r] <= k < bounds_[r + 1]
+  return static_cast<std::size_t>(std::upper_bound(bounds_.begin(), bounds_.end(), k) -
+                                  bounds_.begin()) -
+         1;
+}
+
+void PairRanges::set_shares(std::vector<double> shares) {
+  double sum = 0.0;
+  for (double& s : shares) sum += s = std::max(s, 0.0);
+  if (shares.empty() || !(sum > 0.0)) return;
+  for (double& s : shares) s /= sum;
+  share_ = std::move(shares);
+  shares_changed_ = true;
+}
+
+void PairRanges::rebalance(const std::vector<double>& busy_seconds) {
+  if (ranges_ < 2 || busy_seconds.size() != ranges_) return;
+  std::vector<double> speed(ranges_);
+  for (std::size_t r = 0; r < ranges_; ++r) {
+    if (!(busy_seconds[r] > 0.0) || end(r) == begin(r)) return;
+    speed[r] = static_cast<double>(end(r) - begin(r)) / busy_seconds[r];
+  }
+  const double total = std::accumulate(speed.begin(), speed.end(), 0.0);
+  std::vector<double> next(ranges_);
+  const double floor = kMinShareOfEqual / static_cast<double>(ranges_);
+  for (std::size_t r = 0; r < ranges_; ++r)
+    next[r] = std::max(floor, 0.5 * share_[r] + 0.5 * speed[r] / total);
+  set_shares(std::move(next));
+  ++rebalances_;
 }
 
 void PairRanges::update(const PairList& pairs, std::size_t n_particles, std::size_t ranges) {
   if (ranges == 0) ranges = 1;
   if (pairs.revision() == revision_ && ranges == ranges_ && n_particles == n_ &&
-      pairs.size() == npairs_)
+      pairs.size() == npairs_ && !shares_changed_)
     return;
+  if (share_.size() != ranges) share_.assign(ranges, 1.0 / static_cast<double>(ranges));
   revision_ = pairs.revision();
   ranges_ = ranges;
   n_ = n_particles;
   npairs_ = pairs.size();
+  shares_changed_ = false;
   cut_count_ = 0;
+
+  // Range bounds from the cumulative shares; particle bounds where the ranges' first listing
+  // particles start (pairs are grouped by first in store order; clamped, for any list).
+  const auto& first = pairs.first();
+  bounds_.assign(ranges_ + 1, npairs_);
+  particle_bounds_.assign(ranges_ + 1, n_);
+  bounds_[0] = particle_bounds_[0] = 0;
+  double cumulative = 0.0;
+  for (std::size_t r = 1; r < ranges_; ++r) {
+    cumulative += share_[r - 1];
+    bounds_[r] = std::clamp(static_cast<std::size_t>(cumulative * static_cast<double>(npairs_)),
+                            bounds_[r - 1], npairs_);
+    const std::size_t p = bounds_[r] < npairs_ ? first[bounds_[r]] : n_;
+    particle_bounds_[r] = std::clamp(p, particle_bounds_[r - 1], n_);
+  }
   if (ranges_ == 1) return;
+
   // Incidence entries are in increasing pair order: a particle's pairs span its first and last.
   const auto& start = pairs.incident_start();
   const auto& incident = pairs.incident();
@@ -32,7 +84,6 @@ void PairRanges::update(const PairList& pairs, std::size_t n_particles, std::siz
       ++cut_count_;
     }
   }
-  const auto& first = pairs.first();
   const auto& second = pairs.second();
   pair_cut_.resize(npairs_);
   for (std::size_t k = 0; k < npairs_; ++k)

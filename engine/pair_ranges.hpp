@@ -6,6 +6,10 @@
 // order gives. A particle whose pairs straddle two ranges ("cut") would be added to by two
 // threads; its pairs write per-pair records instead, and it sums them after the pass, in the
 // same pair order. With one range no particle is cut.
+//
+// The ranges take shares of the list (equal at first); rebalance() moves them towards the
+// threads' measured speeds. Every particle's sum is taken in pair order whatever the shares,
+// so they change the timing, never the results.
 #pragma once
 
 #include <cstddef>
@@ -23,13 +27,27 @@ enum PairCut : std::uint8_t {
 
 class PairRanges {
  public:
-  // Splits `pairs` into `ranges` ranges (at least 1) and finds the cut particles; a no-op when
-  // neither the list (its revision) nor the count changed since the last call.
+  // Splits `pairs` into `ranges` ranges (at least 1) by the current shares and finds the cut
+  // particles; a no-op when neither the list (its revision), the count nor the shares changed.
+  // A new count starts from equal shares.
   void update(const PairList& pairs, std::size_t n_particles, std::size_t ranges);
 
+  // Moves each range's share halfway towards what its measured speed (pairs per second in
+  // `busy_seconds`, one per range) would balance. Takes effect at the next update().
+  void rebalance(const std::vector<double>& busy_seconds);
+  // Sets the shares outright (normalised; tests, benchmarks). Takes effect at the next update().
+  void set_shares(std::vector<double> shares);
+  const std::vector<double>& shares() const { return share_; }
+  // How many times rebalance() moved the shares.
+  std::int64_t rebalances() const { return rebalances_; }
+
   std::size_t ranges() const { return ranges_; }
-  std::size_t begin(std::size_t r) const { return npairs_ * r / ranges_; }
-  std::size_t end(std::size_t r) const { return npairs_ * (r + 1) / ranges_; }
+  std::size_t begin(std::size_t r) const { return bounds_[r]; }
+  std::size_t end(std::size_t r) const { return bounds_[r + 1]; }
+  // The particles range r's thread finishes in the particle pass: those whose listed pairs
+  // start in range r (every particle in exactly one range, in store order).
+  std::size_t particle_begin(std::size_t r) const { return particle_bounds_[r]; }
+  std::size_t particle_end(std::size_t r) const { return particle_bounds_[r + 1]; }
   // Per pair, kFirstIsCut | kSecondIsCut; nullptr when there is one range (nothing is cut).
   const std::uint8_t* pair_cuts() const { return ranges_ > 1 ? pair_cut_.data() : nullptr; }
   // Per particle, 1 when it is cut; nullptr when there is one range.
@@ -39,8 +57,12 @@ class PairRanges {
  private:
   std::size_t range_of(std::size_t k) const;
 
-  std::size_t ranges_ = 1, npairs_ = 0, n_ = 0, cut_count_ = 0;
+  std::size_t ranges_ = 0, npairs_ = 0, n_ = 0, cut_count_ = 0;
   std::uint64_t revision_ = ~std::uint64_t{0};
+  bool shares_changed_ = false;
+  std::int64_t rebalances_ = 0;
+  std::vector<double> share_;
+  std::vector<std::size_t> bounds_{0, 0}, particle_bounds_{0, 0};
   std::vector<std::uint8_t> pair_cut_, particle_cut_;
 };
 

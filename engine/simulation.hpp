@@ -44,6 +44,9 @@ class Simulation {
   // |F_n|, |F_t|) that the stress, the contact network and the renderer read. On by default;
   // the run loop turns it on only for the steps it observes (docs/performance.md).
   void set_pair_detail(bool on) { pair_detail_ = on; }
+  // Tests and benchmarks: the threads' shares of the pair list from the next step on (they are
+  // rebalanced from there; the results do not depend on them, engine/pair_ranges.hpp).
+  void set_pair_shares(std::vector<double> shares) { forces_.set_pair_shares(std::move(shares)); }
   // Start a new window for ForceCompute::pair_load_imbalance().
   void reset_load_balance() { forces_.reset_load_balance(); }
 

@@ -22,8 +22,10 @@ struct RunTimings {
   std::int64_t particles = 0;
   int threads = 1;
   std::int64_t neighbor_builds = 0;
-  double load_imbalance = 0.0;    // pair pass: slowest thread / mean - 1
-  std::string prefetch = "auto";  // run.prefetch, and what it did at the last step:
+  double load_imbalance = 0.0;       // pair pass: slowest thread / mean - 1
+  std::vector<double> pair_shares;   // each thread's share of the pair list at the end
+  std::int64_t pair_rebalances = 0;  // how often those shares were moved (PairRanges)
+  std::string prefetch = "auto";     // run.prefetch, and what it did at the last step:
   bool prefetch_partners = false, prefetch_records = false;
   engine::KernelTimers kernels;
   double particle_steps_per_second() const {

@@ -1,6 +1,7 @@
 // The command-line contract (SPEC §3): exit codes, messages naming the problem, nothing written
 // on bad input, a diagnostic and the earlier output kept after a physical failure.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -78,8 +79,9 @@ TEST(Cli, ExplosionStopsWithCode3AndKeepsTheOutput) {
 
 TEST(Cli, ShortRunWritesThermoSummaryAndCheckpoint) {
   const auto dir = scratch("short");
+  // 300 particles: above the size below which loops run serially (engine/parallel.hpp).
   const auto cfg = write_config(dir,
-                                "[system]\nn = 200\nphi = 0.45\n[shear]\nstrain = 0.004\n"
+                                "[system]\nn = 300\nphi = 0.45\n[shear]\nstrain = 0.004\n"
                                 "[output]\nthermo_every = 0.001\ncheckpoint_every = 0.002\n");
   const auto out = dir / "out";
   const auto r = run_densa("run " + cfg.string() + " --out " + out.string() +
@@ -100,6 +102,13 @@ TEST(Cli, ShortRunWritesThermoSummaryAndCheckpoint) {
   for (std::string line; std::getline(in, line);) ++rows;
   EXPECT_EQ(rows, 5);  // strain 0, 0.001, ..., 0.004
   EXPECT_NE(r.output.find("particle-steps/s"), std::string::npos);
+  // With two threads, how the pair list is split between them (engine/pair_ranges.hpp).
+  EXPECT_NE(r.output.find("Pair list split between threads: "), std::string::npos) << r.output;
+  const auto summary = nlohmann::json::parse(testing_support::read_file(out / "summary.json"));
+  const auto shares = summary.at("timings").at("pair_shares").get<std::vector<double>>();
+  ASSERT_EQ(shares.size(), 2u);
+  EXPECT_NEAR(shares[0] + shares[1], 1.0, 1e-12);
+  EXPECT_GE(summary.at("timings").at("pair_rebalances").get<std::int64_t>(), 0);
 }
 
 // `densa bench` on a checkpoint: the run's own state, no packing; its physics cannot be changed.

@@ -34,10 +34,11 @@ struct State {
 // detail: every step records the per-pair detail, so its pair forces go through per-pair
 // records; without it they are added straight into per-particle sums, except for the particles
 // that two threads share (engine/pair_ranges.hpp). Both must give the same bits.
-State run(int threads, int steps, bool detail = true) {
+State run(int threads, int steps, bool detail = true, std::vector<double> shares = {}) {
   omp_set_num_threads(threads);
   engine::Simulation sim(small_active_system());
   sim.set_pair_detail(detail);
+  if (!shares.empty()) sim.set_pair_shares(shares);
   sim.run_steps(steps);
   sim.set_pair_detail(true);
   sim.step();
@@ -58,6 +59,20 @@ TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalTrajectories) {
     EXPECT_TRUE(bitwise_equal(one.velocity, other.velocity)) << threads << detail;
     EXPECT_TRUE(bitwise_equal(one.omega, other.omega)) << threads << detail;
     EXPECT_EQ(one.eta_r, other.eta_r) << threads << detail;
+  }
+}
+
+// The threads' shares of the pair list move with their measured speeds (engine/pair_ranges.hpp):
+// a run started from lopsided shares, and rebalanced as it goes, is still the same to the bit.
+TEST(Determinism, ThePairSplitBetweenThreadsDoesNotChangeTheRun) {
+  const State one = run(1, 1000, false);
+  for (const std::vector<double>& shares :
+       {std::vector<double>{0.8, 0.2}, std::vector<double>{0.1, 0.9}}) {
+    const State two = run(2, 1000, false, shares);
+    EXPECT_TRUE(bitwise_equal(one.position, two.position)) << shares[0];
+    EXPECT_TRUE(bitwise_equal(one.velocity, two.velocity)) << shares[0];
+    EXPECT_TRUE(bitwise_equal(one.omega, two.omega)) << shares[0];
+    EXPECT_EQ(one.eta_r, two.eta_r);
   }
 }
 

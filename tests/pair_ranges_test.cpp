@@ -30,14 +30,25 @@ TEST(PairRanges, CutParticlesAreThoseWhosePairsLieInTwoRanges) {
   engine::ParticleStore store;
   const engine::PairList list = random_list(600, 18.0, 7, store);
   ASSERT_GT(list.size(), 1000u);
-  for (std::size_t ranges : {1u, 2u, 3u, 7u}) {
+  for (std::size_t ranges : {1u, 2u, 3u, 7u, 103u}) {
     engine::PairRanges pr;
+    if (ranges == 3) pr.set_shares({0.7, 0.2, 0.1});  // uneven ranges too
     pr.update(list, store.size(), ranges);
     ASSERT_EQ(pr.ranges(), ranges);
-    // The ranges tile the list.
+    // The ranges tile the list, and their particles tile the store.
     EXPECT_EQ(pr.begin(0), 0u);
     EXPECT_EQ(pr.end(ranges - 1), list.size());
-    for (std::size_t r = 1; r < ranges; ++r) EXPECT_EQ(pr.begin(r), pr.end(r - 1));
+    EXPECT_EQ(pr.particle_begin(0), 0u);
+    EXPECT_EQ(pr.particle_end(ranges - 1), store.size());
+    for (std::size_t r = 1; r < ranges; ++r) {
+      EXPECT_EQ(pr.begin(r), pr.end(r - 1));
+      EXPECT_EQ(pr.particle_begin(r), pr.particle_end(r - 1));
+      EXPECT_LE(pr.particle_begin(r - 1), pr.particle_begin(r));
+    }
+    if (ranges == 3) {
+      EXPECT_NEAR(static_cast<double>(pr.end(0)), 0.7 * static_cast<double>(list.size()), 1.0);
+      EXPECT_NEAR(static_cast<double>(pr.end(1)), 0.9 * static_cast<double>(list.size()), 1.0);
+    }
     // Brute force: the set of ranges each particle's pairs fall in.
     std::vector<std::set<std::size_t>> in(store.size());
     for (std::size_t k = 0; k < list.size(); ++k) {
@@ -70,6 +81,34 @@ TEST(PairRanges, CutParticlesAreThoseWhosePairsLieInTwoRanges) {
       EXPECT_EQ(pr.pair_cuts()[k], want) << "pair " << k;
     }
   }
+}
+
+// A range that took twice as long as the other gets a smaller share: halfway to the split that
+// the measured speeds would balance (1/3 : 2/3 here), so 5/12 : 7/12.
+TEST(PairRanges, RebalanceMovesTheSharesTowardsTheSpeeds) {
+  engine::ParticleStore store;
+  const engine::PairList list = random_list(600, 18.0, 7, store);
+  engine::PairRanges pr;
+  pr.update(list, store.size(), 2);
+  const std::size_t half = pr.end(0);
+  pr.rebalance({2.0, 1.0});
+  EXPECT_EQ(pr.rebalances(), 1);
+  ASSERT_EQ(pr.shares().size(), 2u);
+  const double n0 = static_cast<double>(half), n1 = static_cast<double>(list.size() - half);
+  const double expect0 = 0.5 * 0.5 + 0.5 * (n0 / 2.0) / (n0 / 2.0 + n1 / 1.0);
+  EXPECT_NEAR(pr.shares()[0], expect0, 1e-12);
+  EXPECT_NEAR(pr.shares()[0] + pr.shares()[1], 1.0, 1e-12);
+  EXPECT_EQ(pr.end(0), half);  // until the next update
+  pr.update(list, store.size(), 2);
+  EXPECT_NEAR(static_cast<double>(pr.end(0)), expect0 * static_cast<double>(list.size()), 1.0);
+  EXPECT_LT(pr.end(0), half);
+  // A thread that stalled keeps a floor share, so that it comes back when it is fast again.
+  for (int k = 0; k < 20; ++k) {
+    pr.rebalance({1000.0, 1.0});
+    pr.update(list, store.size(), 2);
+  }
+  EXPECT_GE(pr.shares()[0], 0.1);
+  EXPECT_GT(pr.end(0), 0u);
 }
 
 // What PairRanges derives is recomputed when the list changes, not only when its size does.

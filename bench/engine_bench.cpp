@@ -59,10 +59,14 @@ void BM_NeighborRebuild(benchmark::State& state) {
 }
 BENCHMARK(BM_NeighborRebuild)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 
-void BM_Step(benchmark::State& state, bool lubrication) {
+// detail: the step records the per-pair detail, as the observed steps of a run do (thermo,
+// frames); without it, as every step between outputs (pair forces into per-particle sums).
+void BM_Step(benchmark::State& state, bool lubrication, bool detail) {
   Simulation& sim = system_for(state.range(0), state.range(1), lubrication);
+  sim.set_pair_detail(detail);
   const auto before = sim.timers();
   for (auto _ : state) sim.step();
+  sim.set_pair_detail(true);
   const auto& now = sim.timers();
   const double it = static_cast<double>(state.iterations());
   state.SetItemsProcessed(state.iterations() * state.range(0));  // particle-steps
@@ -73,8 +77,9 @@ void BM_Step(benchmark::State& state, bool lubrication) {
   state.counters["integrate_us"] = 1e6 * (now.integrate - before.integrate) / it;
   state.counters["neighbor_us"] = 1e6 * (now.neighbor - before.neighbor) / it;
 }
-BENCHMARK_CAPTURE(BM_Step, full, true)->Apply(sizes)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Step, contact_only, false)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Step, full, true, false)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Step, contact_only, false, false)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Step, full_observed, true, true)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 
 void BM_Stress(benchmark::State& state) {
   Simulation& sim = system_for(state.range(0), state.range(1), true);

@@ -19,6 +19,11 @@ set(DENSA_ARCH "x86-64-v2" CACHE STRING "Value for -march (empty: compiler defau
 if(DENSA_ARCH)
   add_compile_options(-march=${DENSA_ARCH})
 endif()
+# No fused multiply-adds the source does not write: with FMA (-march=native, x86-64-v3) the
+# compiler would otherwise fuse a product into a sum in one code path and not in another (the
+# pair forces added to per-particle sums, or stored as records), and the bitwise equality of
+# 1 and 2 threads, with and without the pair detail, would depend on its choices.
+add_compile_options(-ffp-contract=off)
 
 # Warnings on for our own code; third-party headers come in as SYSTEM includes.
 add_library(densa_warnings INTERFACE)

@@ -56,7 +56,9 @@ class ForceCompute {
   // pair records (by size under PrefetchMode::automatic).
   bool prefetched_partners() const { return prefetch_partners_; }
   bool prefetched_records() const { return prefetch_records_; }
-  // Particles whose pairs two threads share at the last evaluation (PairRanges).
+  // The threads' split of the pair list at the last evaluation, and the particles whose pairs
+  // two threads share (PairRanges).
+  const PairRanges& pair_ranges() const { return ranges_; }
   std::size_t cut_particles() const { return ranges_.cut_particles(); }
   // The threads' shares of the pair list, and how often they were rebalanced (PairRanges).
   const std::vector<double>& pair_shares() const { return ranges_.shares(); }

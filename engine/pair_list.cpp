@@ -2,11 +2,19 @@
 #include "engine/parallel.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <numeric>
 
 namespace densa::engine {
 
 namespace {
+// Revisions are unique across every list of the process, so that what is derived from one list
+// (PairRanges) is never taken for another's.
+std::uint64_t next_revision() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
+}
+
 // Which of i and j lists the pair (each pair is listed once, in its owner's run): the one from
 // which the other lies less than half the store ahead, cyclically. Pairs inside the store's
 // index range go to the lower index; the pairs across the periodic boundary of the sort's
@@ -102,7 +110,7 @@ void PairList::remap(const std::vector<std::uint32_t>& order) {
 }
 
 void PairList::build_incidence(std::size_t n) {
-  ++revision_;
+  revision_ = next_revision();
   incident_start_.assign(n + 1, 0);
   for (std::size_t k = 0; k < i_.size(); ++k) {
     ++incident_start_[i_[k] + 1];

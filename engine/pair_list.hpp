@@ -43,8 +43,9 @@ class PairList {
   const std::vector<std::uint32_t>& incident() const { return incident_; }
 
   std::int64_t builds() const { return builds_; }
-  // Changes whenever the pairs or their incidence change (build, remap, assign): what is
-  // derived from the list (PairRanges) is recomputed when it differs.
+  // Changes whenever the pairs or their incidence change (build, remap, assign), and differs
+  // from every other list's: what is derived from the list (PairRanges) is recomputed when it
+  // differs.
   std::uint64_t revision() const { return revision_; }
 
   // Replace the whole list (checkpoint restore); rebuilds the incidence lists.

@@ -49,11 +49,12 @@ void PairRanges::update(const PairList& pairs, std::size_t n_particles, std::siz
       pairs.size() == npairs_ && !shares_changed_)
     return;
   if (share_.size() != ranges) share_.assign(ranges, 1.0 / static_cast<double>(ranges));
-  revision_ = pairs.revision();
+  // Until the end, nothing says this split is current (an allocation that throws leaves it
+  // to be recomputed at the next call).
+  revision_ = ~std::uint64_t{0};
   ranges_ = ranges;
   n_ = n_particles;
   npairs_ = pairs.size();
-  shares_changed_ = false;
   cut_count_ = 0;
 
   // Range bounds from the cumulative shares; particle bounds where the ranges' first listing
@@ -70,8 +71,12 @@ void PairRanges::update(const PairList& pairs, std::size_t n_particles, std::siz
     const std::size_t p = bounds_[r] < npairs_ ? first[bounds_[r]] : n_;
     particle_bounds_[r] = std::clamp(p, particle_bounds_[r - 1], n_);
   }
-  if (ranges_ == 1) return;
+  if (ranges_ > 1) find_cuts(pairs);
+  shares_changed_ = false;
+  revision_ = pairs.revision();
+}
 
+void PairRanges::find_cuts(const PairList& pairs) {
   // Incidence entries are in increasing pair order: a particle's pairs span its first and last.
   const auto& start = pairs.incident_start();
   const auto& incident = pairs.incident();
@@ -84,6 +89,7 @@ void PairRanges::update(const PairList& pairs, std::size_t n_particles, std::siz
       ++cut_count_;
     }
   }
+  const auto& first = pairs.first();
   const auto& second = pairs.second();
   pair_cut_.resize(npairs_);
   for (std::size_t k = 0; k < npairs_; ++k)

@@ -56,6 +56,7 @@ class PairRanges {
 
  private:
   std::size_t range_of(std::size_t k) const;
+  void find_cuts(const PairList& pairs);
 
   std::size_t ranges_ = 0, npairs_ = 0, n_ = 0, cut_count_ = 0;
   std::uint64_t revision_ = ~std::uint64_t{0};

@@ -177,12 +177,14 @@ void Simulation::rebuild_neighbors() {
 void Simulation::check_health(const ForceStats& s) {
   if (s.finite && s.max_overlap <= params_.run.max_overlap) return;
   // Find the offending pair for the diagnostic (serial, only on failure): the largest overlap
-  // from the positions, or the first non-finite pair record. Without the detail the pairs kept
-  // no records; a non-finite force is then reported by the first particle that has one.
+  // from the positions, or the first non-finite pair record. A non-finite force that no record
+  // explains (without the detail the pairs keep no records; the drag, activity or an external
+  // force) is reported by the first particle that has one.
   const auto& pf = forces_.pair_forces();
   const auto& p = particles_;
   std::int64_t worst = -1;
   double worst_overlap = -1.0;
+  bool bad_record = false;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     if (pf.state[k] == kPairApart) continue;
     const auto i = pairs_.first()[k], j = pairs_.second()[k];
@@ -190,11 +192,11 @@ void Simulation::check_health(const ForceStats& s) {
     const double d = norm(box_.minimum_image(p.position[i], p.position[j]).r);
     const double ov = (ai + aj - d) / std::min(ai, aj);
     const Vec3& f = pf.sum[k].force;
-    const bool bad = pf.detail && !std::isfinite(f.x + f.y + f.z);
-    if (bad || ov > worst_overlap) {
-      worst_overlap = bad ? 1e300 : ov;
+    bad_record = pf.detail && !std::isfinite(f.x + f.y + f.z);
+    if (bad_record || ov > worst_overlap) {
+      worst_overlap = ov;
       worst = static_cast<std::int64_t>(k);
-      if (bad) break;
+      if (bad_record) break;
     }
   }
   std::string pair = "none";
@@ -206,7 +208,7 @@ void Simulation::check_health(const ForceStats& s) {
         fmt::format("particles {} and {} at ({:.6g}, {:.6g}, {:.6g}) and ({:.6g}, {:.6g}, {:.6g})",
                     p.id[i], p.id[j], ri.x, ri.y, ri.z, rj.x, rj.y, rj.z);
   }
-  if (!s.finite && !pf.detail) {
+  if (!s.finite && !bad_record) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       const Vec3 f = p.force[i], t = p.torque[i];
       if (std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z)) continue;

@@ -108,7 +108,7 @@ TEST(Cli, ShortRunWritesThermoSummaryAndCheckpoint) {
   const auto shares = summary.at("timings").at("pair_shares").get<std::vector<double>>();
   ASSERT_EQ(shares.size(), 2u);
   EXPECT_NEAR(shares[0] + shares[1], 1.0, 1e-12);
-  EXPECT_GE(summary.at("timings").at("pair_rebalances").get<std::int64_t>(), 0);
+  EXPECT_TRUE(summary.at("timings").at("pair_rebalances").is_number_integer());
 }
 
 // `densa bench` on a checkpoint: the run's own state, no packing; its physics cannot be changed.

@@ -74,6 +74,43 @@ TEST(Determinism, ThePairSplitBetweenThreadsDoesNotChangeTheRun) {
     EXPECT_TRUE(bitwise_equal(one.omega, two.omega)) << shares[0];
     EXPECT_EQ(one.eta_r, two.eta_r);
   }
+  // The shares are the ones asked for until the first rebalance (20 evaluations on).
+  omp_set_num_threads(2);
+  engine::Simulation sim(small_active_system());
+  sim.set_pair_shares({0.8, 0.2});
+  sim.step();
+  const auto& ranges = sim.forces().pair_ranges();
+  ASSERT_EQ(ranges.ranges(), 2u);
+  EXPECT_NEAR(static_cast<double>(ranges.end(0)), 0.8 * static_cast<double>(sim.pairs().size()),
+              1.0);
+  EXPECT_GT(ranges.cut_particles(), 0u);
+}
+
+// Fewer threads than ranges (a force pass called inside another parallel region, whose nested
+// team has one thread): that thread takes every range in turn; the same run to the bit.
+TEST(Determinism, AThreadThatTakesSeveralRangesGivesTheSameRun) {
+  const State one = run(1, 300, false);
+  omp_set_num_threads(2);
+  engine::Simulation sim(small_active_system());
+  sim.set_pair_detail(false);
+  std::size_t ranges = 0;
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(1);  // the nested regions get one thread
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    {
+      sim.run_steps(300);
+      ranges = sim.forces().pair_ranges().ranges();
+      sim.set_pair_detail(true);  // as run() ends
+      sim.step();
+    }
+  }
+  omp_set_max_active_levels(levels);
+  EXPECT_EQ(ranges, 2u);
+  EXPECT_TRUE(bitwise_equal(one.position, sim.particles().position));
+  EXPECT_TRUE(bitwise_equal(one.velocity, sim.particles().velocity));
+  EXPECT_TRUE(bitwise_equal(one.omega, sim.particles().omega));
 }
 
 // Software prefetch is a hint: forced on or off, with 1 or 2 threads, the run is the same to the

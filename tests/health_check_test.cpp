@@ -14,26 +14,59 @@
 namespace densa {
 namespace {
 
-TEST(HealthCheck, NonFiniteForceNamesTheParticleWithOrWithoutDetail) {
+engine::Simulation small_sheared_system(bool detail) {
+  omp_set_num_threads(2);
+  engine::Parameters p;
+  p.system.n = 300;
+  p.system.phi = 0.5;
+  engine::Simulation sim(p);
+  sim.set_pair_detail(detail);
+  sim.run_steps(3);
+  return sim;
+}
+
+std::string failure_of_next_step(engine::Simulation& sim) {
+  try {
+    sim.step();
+  } catch (const PhysicsError& e) {
+    return e.what();
+  }
+  return "no failure";
+}
+
+// A NaN that no pair produced (here an external force): the particle is named, with or without
+// the detail.
+TEST(HealthCheck, NonFiniteOneBodyForceNamesTheParticle) {
   for (bool detail : {true, false}) {
-    omp_set_num_threads(2);
-    engine::Parameters p;
-    p.system.n = 300;
-    p.system.phi = 0.5;
-    engine::Simulation sim(p);
-    sim.set_pair_detail(detail);
-    sim.run_steps(3);
+    engine::Simulation sim = small_sheared_system(detail);
     const std::size_t k = 17;
     sim.particles().external_force[k].y = std::numeric_limits<double>::quiet_NaN();
     const std::string id = std::to_string(sim.particles().id[k]);
-    try {
-      sim.step();
-      ADD_FAILURE() << "a NaN force went through, detail " << detail;
-    } catch (const PhysicsError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find("non-finite force at step 4"), std::string::npos) << what;
-      const std::string where = detail ? "worst pair: particles " : "on particle " + id + " at (";
-      EXPECT_NE(what.find(where), std::string::npos) << what;
+    const std::string what = failure_of_next_step(sim);
+    EXPECT_NE(what.find("non-finite force at step 4"), std::string::npos) << what;
+    EXPECT_NE(what.find("on particle " + id + " at ("), std::string::npos) << detail << what;
+  }
+}
+
+// A NaN in a pair's force (a NaN spin, through the lubrication shear): with the detail the pair
+// is named; without, a particle of that pair (the first with a non-finite force).
+TEST(HealthCheck, NonFinitePairForceNamesThePairOrItsParticle) {
+  for (bool detail : {true, false}) {
+    engine::Simulation sim = small_sheared_system(detail);
+    // A particle with partners in lubrication range.
+    const auto& pf = sim.forces().pair_forces();
+    std::size_t k = 0;
+    while (k < sim.pairs().size() && pf.state[k] == engine::kPairApart) ++k;
+    ASSERT_LT(k, sim.pairs().size());
+    const auto i = sim.pairs().first()[k];
+    sim.particles().omega[i].z = std::numeric_limits<double>::quiet_NaN();
+    const std::string id = std::to_string(sim.particles().id[i]);
+    const std::string what = failure_of_next_step(sim);
+    EXPECT_NE(what.find("non-finite force at step 4"), std::string::npos) << what;
+    EXPECT_NE(what.find(detail ? "worst pair: particles " : "on particle "), std::string::npos)
+        << detail << what;
+    if (detail) {
+      EXPECT_NE(what.find(id), std::string::npos) << what;
     }
   }
 }

@@ -288,6 +288,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   if (particle_sum_.size() != n) particle_sum_.assign(n, PairSum{});
   PairSum* particle_sum = particle_sum_.data();
   const std::uint8_t* particle_cut = ranges_.particle_cuts();
+  const std::uint32_t* records_start = ranges_.records_from();
   prefetch_partners_ = prefetch_ == PrefetchMode::on ||
                        (prefetch_ == PrefetchMode::automatic && gathers_exceed_l2(n));
   prefetch_records_ = prefetch_ == PrefetchMode::on ||
@@ -334,16 +335,22 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
     for (std::size_t range = me; range < ranges_.ranges(); range += team)
       for (std::size_t i = ranges_.particle_begin(range); i < ranges_.particle_end(range); ++i) {
         Vec3 f{}, t{};
-        if (!detail && !(particle_cut && particle_cut[i])) {
-          // Added up in the pair pass, in pair order; cleared for the next evaluation.
+        std::uint32_t records_from = start[i + 1];  // no records
+        if (detail) {
+          records_from = start[i];
+          if (prefetch_records && i + kRecordPrefetchAhead < n)
+            prefetch_pair_records(start.data(), incident.data(), sum, i + kRecordPrefetchAhead);
+        } else {
+          // Added up in the pair pass, in pair order (for a cut particle, its home range's
+          // pairs, the first terms); cleared for the next evaluation.
           f = particle_sum[i].force;
           t = particle_sum[i].torque_unit;
           particle_sum[i] = PairSum{};
-        } else {
-          // From the records, in pair order: the same sum.
-          if (prefetch_records && detail && i + kRecordPrefetchAhead < n)
-            prefetch_pair_records(start.data(), incident.data(), sum, i + kRecordPrefetchAhead);
-          for (std::uint32_t e = start[i]; e < start[i + 1]; ++e) {
+          if (particle_cut && particle_cut[i]) records_from = records_start[i];
+        }
+        {
+          // Then the records, in pair order: the same sum.
+          for (std::uint32_t e = records_from; e < start[i + 1]; ++e) {
             const std::uint32_t entry = incident[e];
             const PairSum& s = sum[entry >> 1];
             if (entry & 1U) {

@@ -77,24 +77,34 @@ void PairRanges::update(const PairList& pairs, std::size_t n_particles, std::siz
 }
 
 void PairRanges::find_cuts(const PairList& pairs) {
-  // Incidence entries are in increasing pair order: a particle's pairs span its first and last.
+  // Incidence entries are in increasing pair order: a particle's pairs span its first and last,
+  // and those in its home range (the range of its first) come first.
   const auto& start = pairs.incident_start();
   const auto& incident = pairs.incident();
   particle_cut_.assign(n_, 0);
+  record_from_.assign(n_, 0);
+  std::vector<std::size_t> home_end(n_, 0);  // end of each cut particle's home range
   for (std::size_t i = 0; i < n_; ++i) {
     if (start[i] == start[i + 1]) continue;
     const std::size_t lo = incident[start[i]] >> 1, hi = incident[start[i + 1] - 1] >> 1;
-    if (range_of(lo) != range_of(hi)) {
-      particle_cut_[i] = 1;
-      ++cut_count_;
-    }
+    const std::size_t home = range_of(lo);
+    if (home == range_of(hi)) continue;
+    particle_cut_[i] = 1;
+    ++cut_count_;
+    home_end[i] = end(home);
+    std::uint32_t e = start[i];
+    while ((incident[e] >> 1) < home_end[i]) ++e;
+    record_from_[i] = e;
   }
   const auto& first = pairs.first();
   const auto& second = pairs.second();
   pair_cut_.resize(npairs_);
-  for (std::size_t k = 0; k < npairs_; ++k)
-    pair_cut_[k] = static_cast<std::uint8_t>((particle_cut_[first[k]] ? kFirstIsCut : 0) |
-                                             (particle_cut_[second[k]] ? kSecondIsCut : 0));
+  for (std::size_t k = 0; k < npairs_; ++k) {
+    const std::uint32_t i = first[k], j = second[k];
+    pair_cut_[k] =
+        static_cast<std::uint8_t>((particle_cut_[i] && k >= home_end[i] ? kFirstIsCut : 0) |
+                                  (particle_cut_[j] && k >= home_end[j] ? kSecondIsCut : 0));
+  }
 }
 
 }  // namespace densa::engine

@@ -4,8 +4,10 @@
 // per-particle sums, in pair order, for every particle whose pairs all lie in one range: one
 // thread adds to it, in the order of the list, so the sum is bitwise the one the incidence
 // order gives. A particle whose pairs straddle two ranges ("cut") would be added to by two
-// threads; its pairs write per-pair records instead, and it sums them after the pass, in the
-// same pair order. With one range no particle is cut.
+// threads. Its pairs in its first range (its "home": its lowest pair indices, so the first
+// terms of its sum) still go into its sum, by that range's thread; its pairs in later ranges
+// write per-pair records, which it adds after the pass, in the same pair order. With one range
+// no particle is cut.
 //
 // The ranges take shares of the list (equal at first); rebalance() moves them towards the
 // threads' measured speeds. Every particle's sum is taken in pair order whatever the shares,
@@ -21,8 +23,8 @@
 namespace densa::engine {
 
 enum PairCut : std::uint8_t {
-  kFirstIsCut = 1,   // pair k's first particle sums its records
-  kSecondIsCut = 2,  // pair k's second particle sums its records
+  kFirstIsCut = 1,   // pair k is outside its first particle's home range: a record for it
+  kSecondIsCut = 2,  // pair k is outside its second particle's home range: a record for it
 };
 
 class PairRanges {
@@ -53,6 +55,9 @@ class PairRanges {
   // Per particle, 1 when it is cut; nullptr when there is one range.
   const std::uint8_t* particle_cuts() const { return ranges_ > 1 ? particle_cut_.data() : nullptr; }
   std::size_t cut_particles() const { return cut_count_; }
+  // Per particle (valid for cut ones): its first incidence entry outside its home range, where
+  // its records begin.
+  const std::uint32_t* records_from() const { return record_from_.data(); }
 
  private:
   std::size_t range_of(std::size_t k) const;
@@ -65,6 +70,7 @@ class PairRanges {
   std::vector<double> share_;
   std::vector<std::size_t> bounds_{0, 0}, particle_bounds_{0, 0};
   std::vector<std::uint8_t> pair_cut_, particle_cut_;
+  std::vector<std::uint32_t> record_from_;
 };
 
 }  // namespace densa::engine

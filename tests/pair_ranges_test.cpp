@@ -1,5 +1,7 @@
 // PairRanges against a brute-force reading of the pair list: a particle is cut exactly when
-// its pairs lie in more than one of the ranges, and each pair's flags name its cut particles.
+// its pairs lie in more than one of the ranges; a pair's flag for a side is set when that side's
+// particle is cut and the pair lies beyond its home range (the range of its lowest pair), and
+// the particle's records begin at its first such entry.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -51,9 +53,11 @@ TEST(PairRanges, CutParticlesAreThoseWhosePairsLieInTwoRanges) {
     }
     // Brute force: the set of ranges each particle's pairs fall in.
     std::vector<std::set<std::size_t>> in(store.size());
+    std::vector<std::size_t> range_of(list.size());
     for (std::size_t k = 0; k < list.size(); ++k) {
       std::size_t r = 0;
       while (!(pr.begin(r) <= k && k < pr.end(r))) ++r;
+      range_of[k] = r;
       in[list.first()[k]].insert(r);
       in[list.second()[k]].insert(r);
     }
@@ -74,11 +78,26 @@ TEST(PairRanges, CutParticlesAreThoseWhosePairsLieInTwoRanges) {
       continue;
     }
     EXPECT_GT(cut, 0u) << ranges;
+    // The home range is the lowest range a particle's pairs lie in (std::set is ordered).
+    auto beyond_home = [&](std::uint32_t i, std::size_t k) {
+      return in[i].size() > 1 && range_of[k] != *in[i].begin();
+    };
+    std::size_t records = 0;
     for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::uint32_t i = list.first()[k], j = list.second()[k];
       const std::uint8_t want =
-          static_cast<std::uint8_t>((in[list.first()[k]].size() > 1 ? engine::kFirstIsCut : 0) |
-                                    (in[list.second()[k]].size() > 1 ? engine::kSecondIsCut : 0));
+          static_cast<std::uint8_t>((beyond_home(i, k) ? engine::kFirstIsCut : 0) |
+                                    (beyond_home(j, k) ? engine::kSecondIsCut : 0));
       EXPECT_EQ(pr.pair_cuts()[k], want) << "pair " << k;
+      records += (want & engine::kFirstIsCut ? 1 : 0) + (want & engine::kSecondIsCut ? 1 : 0);
+    }
+    EXPECT_GT(records, 0u);
+    // A cut particle's records begin at its first entry beyond its home range.
+    for (std::size_t i = 0; i < store.size(); ++i) {
+      if (in[i].size() < 2) continue;
+      std::uint32_t e = list.incident_start()[i];
+      while (range_of[list.incident()[e] >> 1] == *in[i].begin()) ++e;
+      EXPECT_EQ(pr.records_from()[i], e) << "particle " << i;
     }
   }
 }

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "engine/errors.hpp"
 #include "engine/prefetch.hpp"
@@ -80,10 +79,9 @@ constexpr std::size_t kPrefetchAhead = 64;
 // 7 MB of records, where it was neutral, and 10^5, 24 MB, where the pass took 0.70 of its
 // time; 0.72-0.76 at 10^6; +20 % at 10^4, where the records are still in a cache).
 constexpr std::size_t kRecordPrefetchAhead = 4;
-// The pair pass rebalances its threads' shares (PairRanges::rebalance) over windows of this
-// many evaluations, when the slowest thread was more than this fraction behind the mean.
+// The pair pass offers its threads' busy times to PairRanges::rebalance over windows of this
+// many evaluations.
 constexpr int kBalanceWindow = 20;
-constexpr double kBalanceTolerance = 0.03;
 
 namespace {
 
@@ -129,9 +127,9 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
   const bool prefetch_partners = prefetch_partners_;
   PairSum* particle_sum = particle_sum_.data();
   const std::uint8_t* cuts = ranges_.pair_cuts();
-  // The pair's share of its particles' sums: into the per-particle sums, in pair order, or,
-  // for a cut particle and on a detail step, as the pair's record (force on i, torque per unit
-  // radius: T_i = a_i tu, T_j = a_j tu, SPEC §1 torques).
+  // The pair's share of its particles' sums (force on i, torque per unit radius: T_i = a_i tu,
+  // T_j = a_j tu, SPEC §1 torques): into the per-particle sums, in pair order; as the pair's
+  // record on a detail step, and when it lies beyond a cut particle's home range.
   auto deposit = [&](std::size_t k, std::uint32_t i, std::uint32_t j, const PairSum& s) {
     if constexpr (kDetail) {
       out_sum[k] = s;
@@ -348,18 +346,16 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
           particle_sum[i] = PairSum{};
           if (particle_cut && particle_cut[i]) records_from = records_start[i];
         }
-        {
-          // Then the records, in pair order: the same sum.
-          for (std::uint32_t e = records_from; e < start[i + 1]; ++e) {
-            const std::uint32_t entry = incident[e];
-            const PairSum& s = sum[entry >> 1];
-            if (entry & 1U) {
-              f -= s.force;
-            } else {
-              f += s.force;
-            }
-            t += s.torque_unit;
+        // Then the records, in pair order: the same sum.
+        for (std::uint32_t e = records_from; e < start[i + 1]; ++e) {
+          const std::uint32_t entry = incident[e];
+          const PairSum& s = sum[entry >> 1];
+          if (entry & 1U) {
+            f -= s.force;
+          } else {
+            f += s.force;
           }
+          t += s.torque_unit;
         }
         const double a = p.radius[i];
         t *= a;
@@ -384,13 +380,10 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   const double t2 = omp_get_wtime();
   pair_seconds += t1 - t0;
   reduce_seconds += t2 - t1;
-  // Every kBalanceWindow evaluations, move the threads' shares of the pairs towards their
-  // speeds when the slowest range was kBalanceTolerance behind the mean (PairRanges).
+  // Every kBalanceWindow evaluations, the threads' shares of the pairs may move towards their
+  // speeds (PairRanges::rebalance).
   if (++balance_window_ == kBalanceWindow) {
-    const double mean = std::accumulate(range_seconds_.begin(), range_seconds_.end(), 0.0) /
-                        static_cast<double>(range_seconds_.size());
-    const double slowest = *std::max_element(range_seconds_.begin(), range_seconds_.end());
-    if (mean > 0.0 && slowest > (1.0 + kBalanceTolerance) * mean) ranges_.rebalance(range_seconds_);
+    ranges_.rebalance(range_seconds_);
     range_seconds_.assign(range_seconds_.size(), 0.0);
     balance_window_ = 0;
   }

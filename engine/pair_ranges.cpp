@@ -9,6 +9,8 @@ namespace {
 // No range below this fraction of an equal share: a thread that was slow for a while still
 // gets work, and comes back when it is fast again.
 constexpr double kMinShareOfEqual = 0.25;
+// Shares move only when the slowest range was more than this fraction above the mean.
+constexpr double kTolerance = 0.03;
 }  // namespace
 
 std::size_t PairRanges::range_of(std::size_t k) const {
@@ -29,6 +31,10 @@ void PairRanges::set_shares(std::vector<double> shares) {
 
 void PairRanges::rebalance(const std::vector<double>& busy_seconds) {
   if (ranges_ < 2 || busy_seconds.size() != ranges_) return;
+  const double mean =
+      std::accumulate(busy_seconds.begin(), busy_seconds.end(), 0.0) / static_cast<double>(ranges_);
+  const double slowest = *std::max_element(busy_seconds.begin(), busy_seconds.end());
+  if (!(slowest > (1.0 + kTolerance) * mean)) return;
   std::vector<double> speed(ranges_);
   for (std::size_t r = 0; r < ranges_; ++r) {
     if (!(busy_seconds[r] > 0.0) || end(r) == begin(r)) return;
@@ -78,12 +84,13 @@ void PairRanges::update(const PairList& pairs, std::size_t n_particles, std::siz
 
 void PairRanges::find_cuts(const PairList& pairs) {
   // Incidence entries are in increasing pair order: a particle's pairs span its first and last,
-  // and those in its home range (the range of its first) come first.
+  // and those in its home range (the range of its first) come first. A cut particle's later
+  // entries are its records: each flags its side of its pair.
   const auto& start = pairs.incident_start();
   const auto& incident = pairs.incident();
   particle_cut_.assign(n_, 0);
   record_from_.assign(n_, 0);
-  std::vector<std::size_t> home_end(n_, 0);  // end of each cut particle's home range
+  pair_cut_.assign(npairs_, 0);
   for (std::size_t i = 0; i < n_; ++i) {
     if (start[i] == start[i + 1]) continue;
     const std::size_t lo = incident[start[i]] >> 1, hi = incident[start[i + 1] - 1] >> 1;
@@ -91,19 +98,11 @@ void PairRanges::find_cuts(const PairList& pairs) {
     if (home == range_of(hi)) continue;
     particle_cut_[i] = 1;
     ++cut_count_;
-    home_end[i] = end(home);
     std::uint32_t e = start[i];
-    while ((incident[e] >> 1) < home_end[i]) ++e;
+    while ((incident[e] >> 1) < end(home)) ++e;
     record_from_[i] = e;
-  }
-  const auto& first = pairs.first();
-  const auto& second = pairs.second();
-  pair_cut_.resize(npairs_);
-  for (std::size_t k = 0; k < npairs_; ++k) {
-    const std::uint32_t i = first[k], j = second[k];
-    pair_cut_[k] =
-        static_cast<std::uint8_t>((particle_cut_[i] && k >= home_end[i] ? kFirstIsCut : 0) |
-                                  (particle_cut_[j] && k >= home_end[j] ? kSecondIsCut : 0));
+    for (; e < start[i + 1]; ++e)
+      pair_cut_[incident[e] >> 1] |= (incident[e] & 1U) ? kSecondIsCut : kFirstIsCut;
   }
 }
 

@@ -34,8 +34,9 @@ class PairRanges {
   // A new count starts from equal shares.
   void update(const PairList& pairs, std::size_t n_particles, std::size_t ranges);
 
-  // Moves each range's share halfway towards what its measured speed (pairs per second in
-  // `busy_seconds`, one per range) would balance. Takes effect at the next update().
+  // When the slowest range's `busy_seconds` (one per range) was more than 3 % above the mean,
+  // moves each range's share halfway towards what its measured speed (pairs per second) would
+  // balance. Takes effect at the next update().
   void rebalance(const std::vector<double>& busy_seconds);
   // Sets the shares outright (normalised; tests, benchmarks). Takes effect at the next update().
   void set_shares(std::vector<double> shares);

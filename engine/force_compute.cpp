@@ -229,7 +229,12 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
           const std::uint32_t i = first[kb + q], j = second[kb + q];
           cls[q] = 2 * (type[i] & 1) + (type[j] & 1);
           const PairImage img = box.minimum_image(position[i], position[j]);
-          r[q] = img.r;
+          // Component by component: copying the whole Vec3 from the stack right after its parts
+          // were stored there stalled on store-to-load forwarding (a 16-byte load across two
+          // 8-byte stores; perf annotate: 14 % of the step at N = 10^3).
+          r[q].x = img.r.x;
+          r[q].y = img.r.y;
+          r[q].z = img.r.z;
           y_image[q] = img.y_image;
           d2[q] = norm2(img.r);
         }

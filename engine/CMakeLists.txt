@@ -2,4 +2,8 @@
 file(GLOB DENSA_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(densa_engine STATIC ${DENSA_ENGINE_SOURCES})
 target_include_directories(densa_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(densa_engine PUBLIC OpenMP::OpenMP_CXX PRIVATE densa_warnings)
+# libmvec: the 2-lane logarithm of engine/batch_log.hpp (glibc on x86-64).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(DENSA_MVEC mvec)
+endif()
+target_link_libraries(densa_engine PUBLIC OpenMP::OpenMP_CXX ${DENSA_MVEC} PRIVATE densa_warnings)

@@ -123,18 +123,33 @@ struct LubricationForce {
   Vec3 shear;    // on i (tangential: makes the torques)
 };
 
-// The resistances at gap h: X_A = squeeze_prefactor / h, Y_A = shear_prefactor ln(a'/h), with
-// h <- max(h, h_min a'); false (no lubrication) for h > h_cut a'.
-inline bool lubrication_resistances(const PairConstants& c, double h, double& xa, double& ya) {
-  if (h > c.lub_gap_cut) return false;
-  xa = c.squeeze_at_floor;
-  ya = c.shear_at_floor;
+// Where a gap h lies for lubrication: beyond the cutoff h_cut a', below the floor h_min a'
+// (the resistances take their values at the floor), or in between.
+enum class LubricationRegime { none, floor, gap };
+
+// The resistances at gap h, X_A = squeeze_prefactor / h and Y_A = shear_prefactor ln(a'/h)
+// with h <- max(h, h_min a'), in two steps, so that a loop can take the logarithms of a batch
+// together: this sets xa, and ya at the floor; in the gap, Y_A = shear_prefactor ln(log_arg).
+inline LubricationRegime lubrication_regime(const PairConstants& c, double h, double& xa,
+                                            double& ya, double& log_arg) {
+  if (h > c.lub_gap_cut) return LubricationRegime::none;
   if (h > c.lub_gap_floor) {
     const double inv_h = 1.0 / h;
     xa = c.squeeze_prefactor * inv_h;
-    ya = c.shear_prefactor * std::log(c.a_min * inv_h);
+    log_arg = c.a_min * inv_h;
+    return LubricationRegime::gap;
   }
-  return true;
+  xa = c.squeeze_at_floor;
+  ya = c.shear_at_floor;
+  return LubricationRegime::floor;
+}
+
+// Both steps for one pair; false (no lubrication) for h > h_cut a'.
+inline bool lubrication_resistances(const PairConstants& c, double h, double& xa, double& ya) {
+  double log_arg = 1.0;
+  const LubricationRegime regime = lubrication_regime(c, h, xa, ya, log_arg);
+  if (regime == LubricationRegime::gap) ya = c.shear_prefactor * std::log(log_arg);
+  return regime != LubricationRegime::none;
 }
 
 // F_sq = -X_A (du.n) n, F_sh = -Y_A (du - (du.n) n), for resistances already known.

@@ -227,6 +227,19 @@ void Simulation::check_health(const ForceStats& s) {
       step_, strain(), s.max_overlap, params_.run.max_overlap, pair));
 }
 
+void Simulation::throw_non_finite_motion() const {
+  const ParticleStore& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 r = p.position[i], u = p.velocity[i];
+    if (std::isfinite(r.x + r.y + r.z + u.x + u.y + u.z)) continue;
+    throw PhysicsError(fmt::format(
+        "non-finite motion at step {} (strain {:.6g}) after the drift: particle {} at ({:.6g}, "
+        "{:.6g}, {:.6g}) with velocity ({:.6g}, {:.6g}, {:.6g}), mass {:.6g}",
+        step_, strain(), p.id[i], r.x, r.y, r.z, u.x, u.y, u.z, p.mass[i]));
+  }
+  throw PhysicsError(fmt::format("non-finite motion at step {} after the drift", step_));
+}
+
 void Simulation::step() {
   const double t0 = omp_get_wtime();
   ParticleStore& p = particles_;
@@ -248,9 +261,11 @@ void Simulation::step() {
   const double* mass = p.mass.data();
   const double* inertia = p.inertia.data();
   double max_disp2 = 0.0;
+  bool finite = true;
   // Opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
   // u += dt/2 F/m, w += dt/2 T/I, r += dt u.
-#pragma omp parallel for schedule(static) reduction(max : max_disp2) if (n >= kParallelThreshold)
+#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(&& : finite) \
+    if (n >= kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     velocity[i] += (half / mass[i]) * force[i];
     omega[i] += (half / inertia[i]) * torque[i];
@@ -261,8 +276,13 @@ void Simulation::step() {
     max_disp2 = std::max(max_disp2, norm2(displacement[i]));
     position[i] += dt * velocity[i];
     box.wrap(position[i], velocity[i]);
+    const Vec3 r = position[i], u = velocity[i];
+    finite = finite && std::isfinite(r.x + r.y + r.z + u.x + u.y + u.z);
   }
   timers_.integrate += omp_get_wtime() - t0;
+  // Nothing downstream (images, cells, pairs) is defined for a position that is not a number. (A
+  // spin that is not a number goes into the pair forces, whose health check names the pair.)
+  if (!finite) throw_non_finite_motion();
   if (needs_rebuild(max_disp2)) rebuild_neighbors();
   // Forces at t(n+1) and, in the same pass, the closing half kick u += dt/2 F/m.
   evaluate_forces(half, pair_detail_);

@@ -92,6 +92,8 @@ class Simulation {
   // per-pair detail arrays (engine/pair_forces.hpp).
   void evaluate_forces(double half_kick, bool detail);
   void check_health(const ForceStats& s);
+  // A position or velocity that is not a number after the drift: names the particle.
+  [[noreturn]] void throw_non_finite_motion() const;
   bool needs_rebuild(double max_displacement2) const;
   void rebuild_neighbors();
   void spatial_sort();

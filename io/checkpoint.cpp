@@ -151,6 +151,16 @@ void check_restored_state(const Reader& r, const engine::Parameters& prm,
     if (!(p.mass[i] > 0.0 && std::isfinite(p.mass[i]) && p.inertia[i] > 0.0 &&
           std::isfinite(p.inertia[i])))
       r.corrupt(fmt::format("particle {} has a non-positive mass or inertia", i));
+    // Mass and inertia follow from the radius and the config's density (m = 4/3 pi rho a^3,
+    // I = 2/5 m a^2): a file that says otherwise is not this run's.
+    const double a = p.radius[i];
+    const double m = 4.0 / 3.0 * M_PI * prm.system.density * a * a * a, inertia = 0.4 * m * a * a;
+    if (!(std::abs(p.mass[i] - m) <= 1e-12 * m &&
+          std::abs(p.inertia[i] - inertia) <= 1e-12 * inertia))
+      r.corrupt(
+          fmt::format("particle {} has a mass or inertia its radius and system.density do "
+                      "not give",
+                      i));
     // The next step must not carry it across more than half the box.
     const double reach = dt * (norm(p.velocity[i]) +
                                dt * (norm(p.force[i]) + norm(p.external_force[i])) / p.mass[i]);

@@ -151,6 +151,63 @@ TEST_F(CheckpointFuzzRegression, PositionOutsideTheBoxIsRefused) {
   }
 }
 
+// Byte offset of mass[i]: after seven Vec3 arrays (position to external_force) and radius.
+std::size_t mass_offset(const std::string& file, std::size_t n, std::size_t i) {
+  return position_offset(file, 0) + 7 * (n * sizeof(engine::Vec3) + 8) + (n * 8 + 8) + i * 8;
+}
+
+// The fuzzer's input format (fuzz/checkpoint_fuzzer.cpp): a flag byte, then the file, whose
+// header the harness repairs when bit 0 is set (payload size, checksum, physics hash).
+std::string as_the_fuzzer_ran_it(const std::string& input) {
+  std::string file = input.substr(1);
+  if (!(input[0] & 1) || file.size() < kHeader + 8) return file;
+  const std::uint64_t size = file.size() - kHeader;
+  std::memcpy(file.data() + 24, &size, 8);
+  reseal(file);
+  std::uint64_t len = 0;
+  std::memcpy(&len, file.data() + kHeader, 8);
+  if (len <= size - 8) {
+    try {
+      const auto p = io::parse_config(file.substr(kHeader + 8, len), "embedded", {});
+      const std::uint64_t hash = io::physics_hash(p);
+      std::memcpy(file.data() + 16, &hash, 8);
+    } catch (const InputError&) {
+    }
+  }
+  return file;
+}
+
+// checkpoint crash-5aa34a94: a finite, positive mass that the particle's radius and the
+// config's density do not give. The first step's half kick dt/2m F made its velocity NaN
+// (an infinite dt/2m times a zero force component), and the minimum image of the rebuild
+// converted the NaN to int (UBSan: float-cast-overflow in LeesEdwardsBox::minimum_image).
+// The loader now checks mass and inertia against the radius; the step stops at a position
+// that is not a number (HealthCheck.NonFiniteMotionAfterTheDriftNamesTheParticle).
+TEST_F(CheckpointFuzzRegression, MassOrInertiaThatTheRadiusDoesNotGiveIsRefused) {
+  const std::size_t n = 30;
+  for (double bad : {1e-310, 1e-300, 2.0, 1e300}) {
+    std::string file = good_;
+    std::memcpy(file.data() + mass_offset(file, n, 7), &bad, 8);
+    expect_refused(file, "particle 7 has a mass or inertia its radius and system.density");
+  }
+  // The inertia follows the mass array.
+  std::string file = good_;
+  const double bad = 1e-310;
+  std::memcpy(file.data() + mass_offset(file, n, n) + 8 + 3 * 8, &bad, 8);
+  expect_refused(file, "particle 3 has a mass or inertia");
+  // The fuzzer's own input.
+  spit(dir_ / "crash.bin",
+       as_the_fuzzer_ran_it(
+           slurp(fs::path(DENSA_SOURCE_DIR) /
+                 "fuzz/corpus/checkpoint/crash-5aa34a94-mass-its-radius-does-not-give")));
+  try {
+    io::read_checkpoint(dir_ / "crash.bin");
+    ADD_FAILURE() << "accepted the fuzzer's checkpoint";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("has a mass or inertia"), std::string::npos) << e.what();
+  }
+}
+
 // --- .vtu (fuzz/vtu_fuzzer.cpp) ----------------------------------------------------------------
 // All these crashes are in VTK 9.1's vtkXMLUnstructuredGridReader, which trusts the file;
 // io::read_vtu (used by `densa render` and `densa analyze`) runs io::screen_vtu first, then

@@ -200,8 +200,8 @@ PackingResult make_packing(const SystemParams& s, ParticleStore& store, double t
   for (std::size_t i = 0; i < n; ++i) {
     const double a = full_radius[i];
     store.radius[i] = a;
-    store.mass[i] = 4.0 / 3.0 * M_PI * s.density * a * a * a;
-    store.inertia[i] = 0.4 * store.mass[i] * a * a;
+    store.mass[i] = sphere_mass(s.density, a);
+    store.inertia[i] = sphere_inertia(store.mass[i], a);
     store.displacement[i] = Vec3{};
   }
   return {L, worst, relaxer.iterations};

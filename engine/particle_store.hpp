@@ -2,6 +2,7 @@
 // named array; permute() reorders all of them together (the spatial sort uses it).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -9,6 +10,13 @@
 #include "engine/vec3.hpp"
 
 namespace densa::engine {
+
+// A sphere's mass m = 4/3 pi rho a^3 and moment of inertia I = 2/5 m a^2 (SPEC §1): what the
+// packing gives every particle and what a checkpoint's masses are checked against.
+inline double sphere_mass(double density, double a) {
+  return 4.0 / 3.0 * M_PI * density * a * a * a;
+}
+inline double sphere_inertia(double mass, double a) { return 0.4 * mass * a * a; }
 
 struct ParticleStore {
   std::vector<Vec3> position;        // in [0, L)^3

@@ -4,12 +4,9 @@
 #include <cmath>
 
 #include "engine/pair_kernels.hpp"
+#include "engine/particle_store.hpp"
 
 namespace densa::engine {
-
-namespace {
-double sphere_mass(double density, double a) { return 4.0 / 3.0 * M_PI * density * a * a * a; }
-}  // namespace
 
 TimeScales time_scales(const Parameters& p) {
   TimeScales t;

@@ -154,7 +154,8 @@ void check_restored_state(const Reader& r, const engine::Parameters& prm,
     // Mass and inertia follow from the radius and the config's density (m = 4/3 pi rho a^3,
     // I = 2/5 m a^2): a file that says otherwise is not this run's.
     const double a = p.radius[i];
-    const double m = 4.0 / 3.0 * M_PI * prm.system.density * a * a * a, inertia = 0.4 * m * a * a;
+    const double m = engine::sphere_mass(prm.system.density, a);
+    const double inertia = engine::sphere_inertia(m, a);
     if (!(std::abs(p.mass[i] - m) <= 1e-12 * m &&
           std::abs(p.inertia[i] - inertia) <= 1e-12 * inertia))
       r.corrupt(

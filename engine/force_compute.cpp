@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "engine/batch_log.hpp"
+#include "engine/batch_resistances.hpp"
 #include "engine/errors.hpp"
 #include "engine/prefetch.hpp"
 
@@ -240,23 +241,12 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
           d2[q] = norm2(img.r);
         }
         // 2. d, 1/d and the lubrication resistances X_A, Y_A (SPEC §1 item 2) of pairs in range,
-        // the logarithms of Y_A two at a time (log_batch)
+        // without a branch on the regime (engine/batch_resistances.hpp); the logarithms of Y_A
+        // two at a time (log_batch)
         double log_arg[kPairBatch + 1], log_val[kPairBatch + 1];
-        std::uint32_t log_of[kPairBatch];
-        std::size_t n_log = 0;
-        for (std::size_t q = 0; q < m; ++q) {
-          const PairConstants& c = table[cls[q]];
-          lub_on[q] = false;
-          d[q] = inv_d[q] = xa[q] = ya[q] = 0.0;
-          if (!(d2[q] < c.reach2)) continue;
-          d[q] = std::sqrt(d2[q]);
-          inv_d[q] = 1.0 / d[q];
-          const LubricationRegime regime =
-              lubrication_regime(c, d[q] - c.radius_sum, xa[q], ya[q], log_arg[n_log]);
-          lub_on[q] = regime != LubricationRegime::none;
-          log_of[n_log] = static_cast<std::uint32_t>(q);
-          n_log += regime == LubricationRegime::gap ? 1 : 0;
-        }
+        std::uint32_t log_of[kPairBatch + 1];
+        const std::size_t n_log =
+            batch_resistances(table, d2, cls, m, d, inv_d, xa, ya, lub_on, log_arg, log_of);
         log_batch(log_arg, log_val, n_log);
         for (std::size_t s = 0; s < n_log; ++s)
           ya[log_of[s]] = table[cls[log_of[s]]].shear_prefactor * log_val[s];

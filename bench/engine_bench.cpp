@@ -1,10 +1,13 @@
 // Micro-benchmarks of the step loop's kernels, parameterised by N and phi (x100):
 // cell-list build, Verlet rebuild, the force pass (pairs + per-particle sums), a whole step,
-// the stress and the thermo sample. Run: build/bench/densa_microbench --benchmark_filter=...
+// ten systems stepped in turn (the pair loop without a learnt branch history), the stress and
+// the thermo sample. Run: build/bench/densa_microbench --benchmark_filter=...
 #include <benchmark/benchmark.h>
 
 #include <map>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "engine/cell_list.hpp"
 #include "engine/simulation.hpp"
@@ -80,6 +83,41 @@ void BM_Step(benchmark::State& state, bool lubrication, bool detail) {
 BENCHMARK_CAPTURE(BM_Step, full, true, false)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, contact_only, false, false)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, full_observed, true, true)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+
+// Ten systems of N particles with different seeds, stepped in turn. The branch predictor
+// learns the pair loop's outcomes of one N = 10^3 system from step to step (about 5000 pairs),
+// which no larger system allows; in turn, ten such systems do not allow it either, while their
+// data still fit in the caches. Compare pair_us with BM_Step/full at the same N: the difference
+// is what the pair loop's unpredictable branches cost (docs/performance.md, seventh session).
+void BM_StepTenSystemsInTurn(benchmark::State& state) {
+  static std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::unique_ptr<Simulation>>>
+      cache;
+  auto& systems = cache[{state.range(0), state.range(1)}];
+  if (systems.empty()) {
+    for (std::int64_t seed = 1; seed <= 10; ++seed) {
+      Parameters p;
+      p.system.n = state.range(0);
+      p.system.phi = static_cast<double>(state.range(1)) / 100.0;
+      p.system.seed = seed;
+      p.active.fraction = 0.3;
+      p.active.force = 0.75;
+      p.run.dt = 2e-3;
+      systems.push_back(std::make_unique<Simulation>(p));
+      systems.back()->run_steps(100);
+      systems.back()->set_pair_detail(false);
+    }
+  }
+  double pair_before = 0.0;
+  for (const auto& sim : systems) pair_before += sim->timers().pair;
+  for (auto _ : state)
+    for (const auto& sim : systems) sim->step();
+  double pair_after = 0.0;
+  for (const auto& sim : systems) pair_after += sim->timers().pair;
+  const double system_steps = 10.0 * static_cast<double>(state.iterations());
+  state.SetItemsProcessed(10 * state.iterations() * state.range(0));            // particle-steps
+  state.counters["pair_us"] = 1e6 * (pair_after - pair_before) / system_steps;  // per system step
+}
+BENCHMARK(BM_StepTenSystemsInTurn)->Args({1000, 56})->Unit(benchmark::kMicrosecond);
 
 void BM_Stress(benchmark::State& state) {
   Simulation& sim = system_for(state.range(0), state.range(1), true);

@@ -19,19 +19,24 @@ namespace {
 using densa::engine::Parameters;
 using densa::engine::Simulation;
 
+// The benchmarked model at N and phi (x100): 30 % active, dt = 2e-3.
+Parameters bench_params(std::int64_t n, std::int64_t phi100, bool lubrication) {
+  Parameters p;
+  p.system.n = n;
+  p.system.phi = static_cast<double>(phi100) / 100.0;
+  p.lubrication.enabled = lubrication;
+  p.active.fraction = 0.3;
+  p.active.force = 0.75;
+  p.run.dt = 2e-3;
+  return p;
+}
+
 // One packed system per (N, phi, lubrication): packing is not what is measured.
 Simulation& system_for(std::int64_t n, std::int64_t phi100, bool lubrication) {
   static std::map<std::tuple<std::int64_t, std::int64_t, bool>, std::unique_ptr<Simulation>> cache;
   auto& slot = cache[{n, phi100, lubrication}];
   if (!slot) {
-    Parameters p;
-    p.system.n = n;
-    p.system.phi = static_cast<double>(phi100) / 100.0;
-    p.lubrication.enabled = lubrication;
-    p.active.fraction = 0.3;
-    p.active.force = 0.75;
-    p.run.dt = 2e-3;
-    slot = std::make_unique<Simulation>(p);
+    slot = std::make_unique<Simulation>(bench_params(n, phi100, lubrication));
     slot->run_steps(100);
   }
   return *slot;
@@ -95,13 +100,8 @@ void BM_StepTenSystemsInTurn(benchmark::State& state) {
   auto& systems = cache[{state.range(0), state.range(1)}];
   if (systems.empty()) {
     for (std::int64_t seed = 1; seed <= 10; ++seed) {
-      Parameters p;
-      p.system.n = state.range(0);
-      p.system.phi = static_cast<double>(state.range(1)) / 100.0;
+      Parameters p = bench_params(state.range(0), state.range(1), true);
       p.system.seed = seed;
-      p.active.fraction = 0.3;
-      p.active.force = 0.75;
-      p.run.dt = 2e-3;
       systems.push_back(std::make_unique<Simulation>(p));
       systems.back()->run_steps(100);
       systems.back()->set_pair_detail(false);

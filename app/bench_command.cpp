@@ -17,21 +17,11 @@
 
 namespace densa::app {
 
-namespace {
-
-struct BenchArgs {
-  std::vector<std::string> cases{"contact", "full"};
-  std::vector<std::string> overrides;
-  std::vector<int> threads{1, 2};
-  std::vector<std::string> prefetch;  // empty: as the case says (run.prefetch)
-  std::int64_t steps = 2000;
-  std::int64_t warmup = 200;
-  std::string json;
-};
-
 // The cases of issue "Speed": the paper's system (N = 1000, phi = 0.56, dt = 2e-3) with contact
-// + drag only, and with the full model (friction, lubrication, drag, 30 % active).
-engine::Parameters case_params(const std::string& name, const std::vector<std::string>& overrides) {
+// + drag only, and with the full model (friction, lubrication, drag, 30 % active;
+// bench/full_model.toml is the same physics as a config file).
+engine::Parameters bench_case_params(const std::string& name,
+                                     const std::vector<std::string>& overrides) {
   engine::Parameters p;
   p.system.n = 1000;
   p.system.phi = 0.56;
@@ -49,6 +39,18 @@ engine::Parameters case_params(const std::string& name, const std::vector<std::s
   for (const auto& o : overrides) io::apply_override(p, o);
   return p;
 }
+
+namespace {
+
+struct BenchArgs {
+  std::vector<std::string> cases{"contact", "full"};
+  std::vector<std::string> overrides;
+  std::vector<int> threads{1, 2};
+  std::vector<std::string> prefetch;  // empty: as the case says (run.prefetch)
+  std::int64_t steps = 2000;
+  std::int64_t warmup = 200;
+  std::string json;
+};
 
 // A case ending in .bin is a checkpoint (densa run writes one): its state, without packing.
 bool is_checkpoint_case(const std::string& name) {
@@ -126,7 +128,7 @@ int run_bench(const BenchArgs& args) {
         throw InputError(fmt::format("--set cannot change the physics of checkpoint case {}", c));
       owned = io::read_checkpoint(c).sim;
     } else {
-      const engine::Parameters p = case_params(c, args.overrides);
+      const engine::Parameters p = bench_case_params(c, args.overrides);
       engine::Simulation::validate(p);
       owned = std::make_unique<engine::Simulation>(p);
     }

@@ -102,16 +102,17 @@ bool records_exceed_caches(std::size_t npairs) {
 // (independent across the batch, so their latencies overlap); the forces. The same arithmetic
 // as one pair at a time, so the same bits. Everything it reads repeatedly is a local copy or a
 // raw pointer, so the compiler keeps it in registers across the byte-sized state stores.
-// `fields` reads the particles' position, velocity, spin and class: from the store's arrays or
-// from their packed copy (engine/pair_gather.hpp).
 // Thread t takes ranges t, t + T, ... of PairRanges (one each when the team is complete).
-template <bool kLubrication, bool kDetail, class Fields>
-void ForceCompute::pair_pass(const Fields& fields, PairList& pairs, const LeesEdwardsBox& box_ref,
+template <bool kLubrication, bool kDetail>
+void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdwardsBox& box_ref,
                              double dt, double& max_overlap) {
   const std::uint32_t* first = pairs.first().data();
   const std::uint32_t* second = pairs.second().data();
   Vec3* history = pairs.history().data();
-  const Fields src = fields;
+  const Vec3* position = p.position.data();
+  const Vec3* velocity = p.velocity.data();
+  const Vec3* omega = p.omega.data();
+  const std::int32_t* type = p.type.data();
   PairForces& pf = pair_forces_;
   PairSum* out_sum = pf.sum.data();
   std::uint8_t* out_state = pf.state.data();
@@ -161,8 +162,8 @@ void ForceCompute::pair_pass(const Fields& fields, PairList& pairs, const LeesEd
                       int y_image, bool lub_on, double xa, double ya) {
     const std::uint32_t i = first[k], j = second[k];
     const PairGeometry g = pair_geometry(r, d, inv_d, c);
-    const Vec3 du_lin = box.velocity_difference(src.velocity(i), src.velocity(j), y_image);
-    const Vec3 du = surface_velocity_difference(g, du_lin, src.omega(i), src.omega(j));
+    const Vec3 du_lin = box.velocity_difference(velocity[i], velocity[j], y_image);
+    const Vec3 du = surface_velocity_difference(g, du_lin, omega[i], omega[j]);
     Vec3 f_contact{}, f_hydro{}, f_tangential{};
     std::uint8_t state = kPairApart;
     if (lub_on) {
@@ -200,10 +201,10 @@ void ForceCompute::pair_pass(const Fields& fields, PairList& pairs, const LeesEd
       // pair at a time (staging measured 20 % slower here).
       for (std::size_t k = k_begin; k < k_end; ++k) {
         if (prefetch_partners && k + kPrefetchAhead < k_end)
-          prefetch_partner(second, k + kPrefetchAhead, src, sums_out);
+          prefetch_partner(second, k + kPrefetchAhead, position, velocity, omega, type, sums_out);
         const std::uint32_t i = first[k], j = second[k];
-        const PairConstants& c = table[2 * (src.type(i) & 1) + (src.type(j) & 1)];
-        const PairImage img = box.minimum_image(src.position(i), src.position(j));
+        const PairConstants& c = table[2 * (type[i] & 1) + (type[j] & 1)];
+        const PairImage img = box.minimum_image(position[i], position[j]);
         const double d2 = norm2(img.r);
         if (!(d2 < c.reach2)) {
           apart(k);
@@ -223,13 +224,13 @@ void ForceCompute::pair_pass(const Fields& fields, PairList& pairs, const LeesEd
         if (prefetch_partners) {
           const std::size_t ahead_end = std::min(kb + kPrefetchAhead + m, k_end);
           for (std::size_t k = kb + kPrefetchAhead; k < ahead_end; ++k)
-            prefetch_partner(second, k, src, sums_out);
+            prefetch_partner(second, k, position, velocity, omega, type, sums_out);
         }
         // 1. images and squared distances
         for (std::size_t q = 0; q < m; ++q) {
           const std::uint32_t i = first[kb + q], j = second[kb + q];
-          cls[q] = 2 * (src.type(i) & 1) + (src.type(j) & 1);
-          const PairImage img = box.minimum_image(src.position(i), src.position(j));
+          cls[q] = 2 * (type[i] & 1) + (type[j] & 1);
+          const PairImage img = box.minimum_image(position[i], position[j]);
           // Component by component: copying the whole Vec3 from the stack right after its parts
           // were stored there stalled on store-to-load forwarding (a 16-byte load across two
           // 8-byte stores; perf annotate: 14 % of the step at N = 10^3).
@@ -265,20 +266,9 @@ void ForceCompute::pair_pass(const Fields& fields, PairList& pairs, const LeesEd
   if (worst > max_overlap) max_overlap = worst;
 }
 
-bool ForceCompute::partners_packed(std::size_t n) const {
-  return prefetch_ == PrefetchMode::on ||
-         (prefetch_ == PrefetchMode::automatic && gathers_exceed_l2(n));
-}
-
-PairGather* ForceCompute::partner_gather(std::size_t n) {
-  if (!partners_packed(n)) return nullptr;
-  if (gather_.size() != n) gather_.resize(n);
-  return gather_.data();
-}
-
 ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEdwardsBox& box,
                                  const Activity& activity, double time, double dt, double half_kick,
-                                 bool detail, bool gathered) {
+                                 bool detail) {
   const double t0 = omp_get_wtime();
   pair_forces_.resize(pairs.size(), detail);
   // Pair constants depend only on the two size classes: a 2x2 table, refreshed when the pair
@@ -304,18 +294,11 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   PairSum* particle_sum = particle_sum_.data();
   const std::uint8_t* particle_cut = ranges_.particle_cuts();
   const std::uint32_t* records_start = ranges_.records_from();
-  prefetch_partners_ = partners_packed(n);
+  prefetch_partners_ = prefetch_ == PrefetchMode::on ||
+                       (prefetch_ == PrefetchMode::automatic && gathers_exceed_l2(n));
   prefetch_records_ = prefetch_ == PrefetchMode::on ||
                       (prefetch_ == PrefetchMode::automatic && records_exceed_caches(pairs.size()));
   const bool prefetch_records = prefetch_records_;
-  // The pairs' fields: with the partners' prefetch from the packed copy (filled here unless the
-  // caller did), otherwise from the store's arrays.
-  PairGather* gather = partner_gather(n);
-  if (gather && !gathered) {
-#pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
-    for (std::size_t i = 0; i < n; ++i)
-      gather[i] = PairGather{p.position[i], p.velocity[i], p.omega[i], p.type[i]};
-  }
   double max_overlap = 0.0;
   bool finite = true;
   double t1 = t0;
@@ -325,25 +308,18 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
     // ---- pair pass ------------------------------------------------------------------------
     double thread_max_overlap = 0.0;
     const double busy_from = omp_get_wtime();
-    auto pass = [&](const auto& fields) {
-      if (lubrication_on_) {
-        if (detail) {
-          pair_pass<true, true>(fields, pairs, box, dt, thread_max_overlap);
-        } else {
-          pair_pass<true, false>(fields, pairs, box, dt, thread_max_overlap);
-        }
+    if (lubrication_on_) {
+      if (detail) {
+        pair_pass<true, true>(p, pairs, box, dt, thread_max_overlap);
       } else {
-        if (detail) {
-          pair_pass<false, true>(fields, pairs, box, dt, thread_max_overlap);
-        } else {
-          pair_pass<false, false>(fields, pairs, box, dt, thread_max_overlap);
-        }
+        pair_pass<true, false>(p, pairs, box, dt, thread_max_overlap);
       }
-    };
-    if (gather) {
-      pass(PackedFields{gather});
     } else {
-      pass(StoreFields{p.position.data(), p.velocity.data(), p.omega.data(), p.type.data()});
+      if (detail) {
+        pair_pass<false, true>(p, pairs, box, dt, thread_max_overlap);
+      } else {
+        pair_pass<false, false>(p, pairs, box, dt, thread_max_overlap);
+      }
     }
     const double busy = omp_get_wtime() - busy_from;
     const auto me = static_cast<std::size_t>(omp_get_thread_num());
@@ -390,13 +366,9 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
         }
         const double a = p.radius[i];
         t *= a;
-        // The state the pair pass saw, from where it read it (the copy holds the same bits).
-        const Vec3 r = gather ? gather[i].position : p.position[i];
-        const Vec3 u = gather ? gather[i].velocity : p.velocity[i];
-        const Vec3 w = gather ? gather[i].omega : p.omega[i];
         // Stokes drag F = 6 pi eta a (U(r) - u), T = 8 pi eta a^3 (Omega - w)  (SPEC §1 item 1)
-        f += drag_coefficient(a) * (box.flow_velocity(r) - u);
-        t += rotational_drag_coefficient(a) * (vorticity - w);
+        f += drag_coefficient(a) * (box.flow_velocity(p.position[i]) - p.velocity[i]);
+        t += rotational_drag_coefficient(a) * (vorticity - p.omega[i]);
         // Activity F_a e_i (SPEC §1 item 4)
         if (active_on && p.active[i]) f += fa * activity.run_direction(p.id[i], runs, p.tumble[i]);
         f += p.external_force[i];
@@ -404,8 +376,8 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
         p.torque[i] = t;
         // Closing half kick of velocity Verlet (SPEC §1 "Dynamics"), while f and t are at hand.
         if (half_kick > 0.0) {
-          p.velocity[i] = u + (half_kick / p.mass[i]) * f;
-          p.omega[i] = w + (half_kick / p.inertia[i]) * t;
+          p.velocity[i] += (half_kick / p.mass[i]) * f;
+          p.omega[i] += (half_kick / p.inertia[i]) * t;
         }
         thread_finite = thread_finite && std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
       }

@@ -16,7 +16,6 @@
 #include "engine/activity.hpp"
 #include "engine/lees_edwards_box.hpp"
 #include "engine/pair_forces.hpp"
-#include "engine/pair_gather.hpp"
 #include "engine/pair_kernels.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/pair_ranges.hpp"
@@ -39,16 +38,9 @@ class ForceCompute {
 
   // half_kick > 0: also u += half_kick F/m, w += half_kick T/I for every particle.
   // detail: also fill the detail arrays of PairForces (stress, contact network).
-  // gathered: the caller has filled partner_gather(n) from the current state.
   ForceStats compute(ParticleStore& particles, PairList& pairs, const LeesEdwardsBox& box,
                      const Activity& activity, double time, double dt, double half_kick = 0.0,
-                     bool detail = true, bool gathered = false);
-
-  // The packed copy of the particles' fields (engine/pair_gather.hpp), sized for n particles,
-  // when an evaluation of n particles reads the pairs' fields from it (with the partners'
-  // prefetch: run.prefetch, by size); nullptr when it reads the store's arrays. Whoever fills
-  // it, record i from particle i of the state to evaluate, passes gathered = true to compute().
-  PairGather* partner_gather(std::size_t n);
+                     bool detail = true);
 
   const PairForces& pair_forces() const { return pair_forces_; }
   // The contact part of pair k's force at the last evaluation (k touching: state has
@@ -96,15 +88,11 @@ class ForceCompute {
   // Per particle: the pair forces and torques per unit radius added in the pair pass (zero
   // between evaluations: the particle pass takes and clears them).
   std::vector<PairSum> particle_sum_;
-  std::vector<PairGather> gather_;  // when partners_packed(n)
-  PairConstants constants_[2][2];   // by size class (type & 1) of i and j
+  PairConstants constants_[2][2];  // by size class (type & 1) of i and j
   std::int64_t table_build_ = -1;
   void refresh_constants(const ParticleStore& particles);
-  // Whether an evaluation of n particles prefetches the partners and reads the pairs' fields
-  // from the packed copy (run.prefetch; "auto": once the store's arrays outgrow L2).
-  bool partners_packed(std::size_t n) const;
-  template <bool kLubrication, bool kDetail, class Fields>
-  void pair_pass(const Fields& fields, PairList& pairs, const LeesEdwardsBox& box, double dt,
+  template <bool kLubrication, bool kDetail>
+  void pair_pass(ParticleStore& particles, PairList& pairs, const LeesEdwardsBox& box, double dt,
                  double& max_overlap);
   std::vector<double> thread_pair_seconds_;
   std::vector<double> range_seconds_;  // per range, in the current balance window

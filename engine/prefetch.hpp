@@ -1,8 +1,7 @@
 // Software prefetch for the force pass's irregular reads (docs/performance.md, "What makes it
 // fast"). Hints only: they change when data arrives, never what is computed, so results are
 // the same bits with or without them. Below the sizes where they pay (data in L2 or a warm L3)
-// they only cost instructions, so the force pass asks for them by size (force_compute.cpp), and
-// with the partners' prefetch it reads them from a packed copy (engine/pair_gather.hpp).
+// they only cost instructions, so the force pass asks for them by size (force_compute.cpp).
 #pragma once
 
 #include <unistd.h>
@@ -32,16 +31,18 @@ inline std::size_t l2_cache_bytes() {
   return bytes;
 }
 
-// The pair loop's gathers of the second particle j of pair k: position, velocity, spin, type
-// (from the store's arrays or the packed copy: engine/pair_gather.hpp), and (when not null)
-// both lines of its pair-force sum, which the loop adds to. Its partners come from the
-// neighbouring cells, far apart in memory once the state is larger than L2, and the hardware
-// prefetcher does not follow them.
-template <class Fields>
-inline void prefetch_partner(const std::uint32_t* second, std::size_t k, const Fields& fields,
+// The pair loop's gathers of the second particle j of pair k: position, velocity, spin, type,
+// and (when not null) both lines of its pair-force sum, which the loop adds to. Its partners
+// come from the neighbouring cells, far apart in memory once the state is larger than L2, and
+// the hardware prefetcher does not follow them.
+inline void prefetch_partner(const std::uint32_t* second, std::size_t k, const Vec3* position,
+                             const Vec3* velocity, const Vec3* omega, const std::int32_t* type,
                              const PairSum* sums) {
   const std::uint32_t j = second[k];
-  fields.prefetch(j);
+  __builtin_prefetch(&position[j]);
+  __builtin_prefetch(&velocity[j]);
+  __builtin_prefetch(&omega[j]);
+  __builtin_prefetch(&type[j]);
   if (sums) {
     const char* sum = reinterpret_cast<const char*>(&sums[j]);
     __builtin_prefetch(sum, 1);

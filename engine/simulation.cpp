@@ -137,9 +137,8 @@ void Simulation::refresh() {
   evaluate_forces(0.0, true);
 }
 
-void Simulation::evaluate_forces(double half_kick, bool detail, bool gathered) {
-  last_stats_ =
-      forces_.compute(particles_, pairs_, box_, activity_, time_, dt_, half_kick, detail, gathered);
+void Simulation::evaluate_forces(double half_kick, bool detail) {
+  last_stats_ = forces_.compute(particles_, pairs_, box_, activity_, time_, dt_, half_kick, detail);
   timers_.pair += forces_.pair_seconds;
   timers_.reduce += forces_.reduce_seconds;
   forces_.pair_seconds = forces_.reduce_seconds = 0.0;
@@ -261,10 +260,6 @@ void Simulation::step() {
   const Vec3* torque = p.torque.data();
   const double* mass = p.mass.data();
   const double* inertia = p.inertia.data();
-  const std::int32_t* type = p.type.data();
-  // The force pass's packed copy of the fields it reads, when it uses one: filled here, while
-  // the new values are in registers (engine/pair_gather.hpp).
-  PairGather* gather = forces_.partner_gather(n);
   double max_disp2 = 0.0;
   bool finite = true;
   // Opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
@@ -282,21 +277,15 @@ void Simulation::step() {
     position[i] += dt * velocity[i];
     box.wrap(position[i], velocity[i]);
     const Vec3 r = position[i], u = velocity[i];
-    if (gather) gather[i] = PairGather{r, u, omega[i], type[i]};
     finite = finite && std::isfinite(r.x + r.y + r.z + u.x + u.y + u.z);
   }
   timers_.integrate += omp_get_wtime() - t0;
   // Nothing downstream (images, cells, pairs) is defined for a position that is not a number. (A
   // spin that is not a number goes into the pair forces, whose health check names the pair.)
   if (!finite) throw_non_finite_motion();
-  // A rebuild may sort the store, and the copy with it out of date.
-  bool gathered = gather != nullptr;
-  if (needs_rebuild(max_disp2)) {
-    rebuild_neighbors();
-    gathered = false;
-  }
+  if (needs_rebuild(max_disp2)) rebuild_neighbors();
   // Forces at t(n+1) and, in the same pass, the closing half kick u += dt/2 F/m.
-  evaluate_forces(half, pair_detail_, gathered);
+  evaluate_forces(half, pair_detail_);
   check_health(last_stats_);
 }
 

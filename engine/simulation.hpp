@@ -90,8 +90,7 @@ class Simulation {
   // Forces for the current state, into the store and the timers; half_kick > 0 also applies
   // u += half_kick F/m, w += half_kick T/I (the closing half kick of a step); detail: fill the
   // per-pair detail arrays (engine/pair_forces.hpp).
-  // gathered: the force pass's packed copy holds the current state (ForceCompute::compute).
-  void evaluate_forces(double half_kick, bool detail, bool gathered = false);
+  void evaluate_forces(double half_kick, bool detail);
   void check_health(const ForceStats& s);
   // A position or velocity that is not a number after the drift: names the particle.
   [[noreturn]] void throw_non_finite_motion() const;

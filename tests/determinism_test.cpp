@@ -116,8 +116,7 @@ TEST(Determinism, AThreadThatTakesSeveralRangesGivesTheSameRun) {
 // Software prefetch is a hint: forced on or off, with 1 or 2 threads, the run is the same to the
 // bit, with lubrication (batched pair loop) and without (one pair at a time). At this size
 // "auto" leaves it off, so "on" is what puts the prefetch paths under test (and under the
-// sanitizers: they index the pair and incidence arrays ahead of the loops), and with them the
-// pair loops' reads from the packed copy of the fields (engine/pair_gather.hpp).
+// sanitizers: they index the pair and incidence arrays ahead of the loops).
 TEST(Determinism, PrefetchOnOrOffGivesTheSameRun) {
   for (bool lubrication : {true, false}) {
     auto trajectory = [lubrication](const char* prefetch, int threads) {
@@ -148,33 +147,6 @@ TEST(Determinism, PrefetchOnOrOffGivesTheSameRun) {
   engine::Parameters bad = small_active_system();
   bad.run.prefetch = "sometimes";
   EXPECT_THROW(engine::Simulation::validate(bad), InputError);
-}
-
-// With the partners' prefetch the force pass reads the pairs' fields from a packed copy, which
-// the drift writes (engine/pair_gather.hpp). A rebuild may sort the store under it: the copy
-// must follow, or the run parts from the one that reads the store's arrays. A thin skin and a
-// sort at every rebuild make both frequent.
-TEST(Determinism, PackedCopyOfTheFieldsFollowsEverySort) {
-  auto trajectory = [](const char* prefetch, int threads) {
-    omp_set_num_threads(threads);
-    engine::Parameters p = small_active_system();
-    p.run.prefetch = prefetch;
-    p.run.skin = 0.01;
-    p.run.sort_every = 1;
-    engine::Simulation sim(p);
-    const auto builds = sim.neighbor_builds();
-    sim.set_pair_detail(false);
-    sim.run_steps(600);
-    EXPECT_GE(sim.neighbor_builds() - builds, 5) << prefetch;
-    return State{sim.particles().position, sim.particles().velocity, sim.particles().omega, 0.0};
-  };
-  const State arrays = trajectory("off", 1);
-  for (int threads : {1, 2}) {
-    const State packed = trajectory("on", threads);
-    EXPECT_TRUE(bitwise_equal(arrays.position, packed.position)) << threads;
-    EXPECT_TRUE(bitwise_equal(arrays.velocity, packed.velocity)) << threads;
-    EXPECT_TRUE(bitwise_equal(arrays.omega, packed.omega)) << threads;
-  }
 }
 
 // The run loop records the per-pair detail only on observed steps: that must not change the

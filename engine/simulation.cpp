@@ -264,20 +264,37 @@ void Simulation::step() {
   bool finite = true;
   // Opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
   // u += dt/2 F/m, w += dt/2 T/I, r += dt u.
-#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(&& : finite) \
-    if (n >= kParallelThreshold)
-  for (std::size_t i = 0; i < n; ++i) {
+  auto drift = [&](std::size_t i, double& disp2, bool& ok) __attribute__((always_inline)) {
     velocity[i] += (half / mass[i]) * force[i];
     omega[i] += (half / inertia[i]) * torque[i];
     // Non-affine displacement (for the skin criterion): (u - rate y x) dt.
     Vec3 na = velocity[i];
     na.x -= rate * position[i].y;
     displacement[i] += dt * na;
-    max_disp2 = std::max(max_disp2, norm2(displacement[i]));
+    disp2 = std::max(disp2, norm2(displacement[i]));
     position[i] += dt * velocity[i];
     box.wrap(position[i], velocity[i]);
     const Vec3 r = position[i], u = velocity[i];
-    finite = finite && std::isfinite(r.x + r.y + r.z + u.x + u.y + u.z);
+    ok = ok && std::isfinite(r.x + r.y + r.z + u.x + u.y + u.z);
+  };
+  // Each thread drifts the particles it finished in the last force pass (PairRanges): it wrote
+  // their forces and velocities, and its next pair pass reads them first, so they stay in its
+  // cache (docs/performance.md: +3-5 % on 2 threads at N = 10^4). Particles are independent
+  // here: any split gives the same bits.
+  const PairRanges& ranges = forces_.pair_ranges();
+  if (ranges.ranges() > 1 && ranges.particle_end(ranges.ranges() - 1) == n) {
+#pragma omp parallel reduction(max : max_disp2) reduction(&& : finite)
+    {
+      const auto me = static_cast<std::size_t>(omp_get_thread_num());
+      const auto team = static_cast<std::size_t>(omp_get_num_threads());
+      for (std::size_t r = me; r < ranges.ranges(); r += team)
+        for (std::size_t i = ranges.particle_begin(r); i < ranges.particle_end(r); ++i)
+          drift(i, max_disp2, finite);
+    }
+  } else {
+#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(&& : finite) \
+    if (n >= kParallelThreshold)
+    for (std::size_t i = 0; i < n; ++i) drift(i, max_disp2, finite);
   }
   timers_.integrate += omp_get_wtime() - t0;
   // Nothing downstream (images, cells, pairs) is defined for a position that is not a number. (A

@@ -115,14 +115,25 @@ void screen_vtu(std::string_view file, const std::string& source) {
     }
   }
   if (appended == std::string_view::npos) return;
-  const std::size_t underscore = file.find('_', appended);
-  if (underscore == std::string_view::npos) return;
+  // Where VTK's parser puts the data (vtkXMLDataParser::FindAppendedDataPosition): after the
+  // tag's '>', past any white space, and past one more byte, whatever it is. densa and
+  // ParaView write '_' there. Any other byte means the offsets below are not the ones VTK
+  // will read from: a stray "0 " before the '_' shifted every header by two bytes, past this
+  // screen, and VTK then took over 10 s on a 4.5 kB file (crash-fb23b9b2, a fuzzer's timeout).
+  const std::size_t gt = file.find('>', appended);
+  if (gt == std::string_view::npos) return;
+  std::size_t mark = gt + 1;
+  while (mark < file.size() && std::strchr(" \t\n\r\f\v", file[mark]) != nullptr &&
+         file[mark] != '\0')
+    ++mark;
+  if (mark >= file.size()) return;
   // Only raw appended data is screened (densa and ParaView write raw); base64 is decoded by VTK.
-  const std::string_view tag = file.substr(appended, underscore - appended);
+  const std::string_view tag = file.substr(appended, gt - appended);
   if (tag.find("encoding=\"raw\"") == std::string_view::npos &&
       tag.find("encoding='raw'") == std::string_view::npos)
     return;
-  const std::size_t data = underscore + 1;
+  if (file[mark] != '_') refuse("the appended data does not start with '_'");
+  const std::size_t data = mark + 1;
   const std::uint64_t bytes = file.size() - data;
   const std::size_t word = wide ? 8 : 4;
   auto read_word = [&](std::uint64_t at, std::uint64_t& v) {

@@ -272,13 +272,18 @@ TEST(FuzzRegression, VtuWithTwoArraysOfOneNameIsRefusedBeforeVtkSeesIt) {
                         "two arrays named \"force_magnhtude\"");
 }
 
-// vtu crash-1b8f3dba (second session, local fuzz run): passes the screen, then VTK's
-// vtkXMLDataParser::ReadCompressionHeader throws std::length_error from inside the parser and
-// the process aborts (std::terminate). Caught by the probe process of io::read_vtu.
+// vtu crash-1b8f3dba (second session, local fuzz run): VTK's
+// vtkXMLDataParser::ReadCompressionHeader threw std::length_error from inside the parser and
+// the process aborted (std::terminate). Its cause was the stray bytes before the appended
+// data's '_' ("   DataArray_"), which the screen refuses since the eighth session. The probe
+// of io::read_vtu still catches what passes the screen: crash-b64hdr01 declares 2^61 blocks
+// in the header of an inline base64 array, which the screen does not decode.
 TEST(FuzzRegression, VtuThatCrashesVtkPastTheScreenIsRefusedByTheProbe) {
+  expect_screen_refuses("crash-1b8f3dba-compression-header-length-error.vtu",
+                        "the appended data does not start with '_'");
   const testing_support::ScratchDir scratch("densa_vtu_probe_");
   const fs::path f = scratch.path / "contacts_000000.vtu";
-  fs::copy_file(corpus("crash-1b8f3dba-compression-header-length-error.vtu"), f,
+  fs::copy_file(corpus("crash-b64hdr01-inline-block-count-2e61.vtu"), f,
                 fs::copy_options::overwrite_existing);
   EXPECT_NO_THROW(io::screen_vtu(slurp(f), f.string()));  // the screen does not see it
   try {
@@ -291,6 +296,15 @@ TEST(FuzzRegression, VtuThatCrashesVtkPastTheScreenIsRefusedByTheProbe) {
   // A good file still reads (the probe lets it through).
   fs::copy_file(corpus("contacts_zlib.vtu"), f, fs::copy_options::overwrite_existing);
   EXPECT_NO_THROW(io::read_vtu(f));
+}
+
+// vtu crash-fb23b9b2 (eighth session's CI fuzz run, a timeout): "<AppendedData
+// encoding="raw">\n 0 _": VTK takes the byte after the white space, the '0', for the '_' and
+// reads every array from two bytes before where the screen looked. Its headers were then
+// garbage, past the screen, and the parse took more than 10 s.
+TEST(FuzzRegression, VtuWithAStrayByteBeforeTheAppendedDataIsRefused) {
+  expect_screen_refuses("crash-fb23b9b2-stray-byte-before-appended-data.vtu",
+                        "the appended data does not start with '_'");
 }
 
 TEST(FuzzRegression, VtuScreenAcceptsWhatDensaWrites) {

@@ -40,14 +40,20 @@ for n in 1000 10000 100000 1000000; do
 done
 # particle-steps/s of one `densa bench` of a checkpoint (the row of the table it prints)
 rate() { awk '$1 ~ /kpoint/ {print $7}'; }
+# run CPUS THREADS LABEL: the state at N = $n, $steps steps, pinned to CPUS
+run() {
+  taskset -c "$1" "$densa" bench "$out/state_n$n/checkpoint.bin" --threads "$2" \
+    --steps "$steps" --warmup 2 --json "$out/pinned_$3_n${n}_$round.json" | rate
+}
+# one N STEPS LABEL: 1 thread on CPU $cpu
+one() {
+  taskset -c "$cpu" "$densa" bench "$out/state_n$1/checkpoint.bin" --threads 1 \
+    --steps "$2" --warmup 2 --json "$out/flat_cpu${cpu}_n$1_${round}_$3.json" | rate
+}
 if command -v taskset >/dev/null && (($(nproc) >= 2)); then
   for round in 1 2; do
     for n in 10000 100000 1000000; do
       steps=$((3000000 / n)); ((steps < 20)) && steps=20
-      run() {
-        taskset -c "$1" "$densa" bench "$out/state_n$n/checkpoint.bin" --threads "$2" \
-          --steps "$steps" --warmup 2 --json "$out/pinned_$3_n${n}_$round.json" | rate
-      }
       c0=$(run 0 1 cpu0)
       c1=$(run 1 1 cpu1)
       t2=$(run 0,1 2 both)
@@ -56,10 +62,6 @@ if command -v taskset >/dev/null && (($(nproc) >= 2)); then
     done
     # The cost per particle-step from 1e3 to 1e6 on one core: 1e3, 1e6, 1e3 on the same CPU.
     for cpu in 0 1; do
-      one() {
-        taskset -c "$cpu" "$densa" bench "$out/state_n$1/checkpoint.bin" --threads 1 \
-          --steps "$2" --warmup 2 --json "$out/flat_cpu${cpu}_n$1_${round}_$3.json" | rate
-      }
       x=$(one 1000 3000 a)
       y=$(one 1000000 20 b)
       z=$(one 1000 3000 c)

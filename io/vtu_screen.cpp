@@ -122,11 +122,8 @@ void screen_vtu(std::string_view file, const std::string& source) {
   // screen, and VTK then took over 10 s on a 4.5 kB file (crash-fb23b9b2, a fuzzer's timeout).
   const std::size_t gt = file.find('>', appended);
   if (gt == std::string_view::npos) return;
-  std::size_t mark = gt + 1;
-  while (mark < file.size() && std::strchr(" \t\n\r\f\v", file[mark]) != nullptr &&
-         file[mark] != '\0')
-    ++mark;
-  if (mark >= file.size()) return;
+  const std::size_t mark = file.find_first_not_of(" \t\n\r\f\v", gt + 1);
+  if (mark == std::string_view::npos) return;
   // Only raw appended data is screened (densa and ParaView write raw); base64 is decoded by VTK.
   const std::string_view tag = file.substr(appended, gt - appended);
   if (tag.find("encoding=\"raw\"") == std::string_view::npos &&

@@ -2,8 +2,12 @@
 
 #include <fmt/format.h>
 #include <omp.h>
+#include <pthread.h>
+#include <sched.h>
 #include <sys/resource.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -40,6 +44,30 @@ engine::Parameters bench_case_params(const std::string& name,
   return p;
 }
 
+std::vector<BenchRatios> bench_ratios(const std::vector<BenchEntry>& entries,
+                                      const std::vector<std::vector<double>>& speed) {
+  std::vector<BenchRatios> out(entries.size());
+  for (const auto& round : speed)
+    for (std::size_t e = 0; e < entries.size(); ++e) {
+      const BenchEntry& me = entries[e];
+      double one = 0.0;
+      int ones = 0;
+      for (std::size_t o = 0; o < entries.size(); ++o) {
+        const BenchEntry& other = entries[o];
+        if (me.case_index > 0 && other.case_index == 0 && other.threads == me.threads &&
+            other.mode == me.mode && other.cpu == me.cpu)
+          out[e].to_first_case.push_back(round[e] / round[o]);
+        if (me.threads > 1 && other.case_index == me.case_index && other.threads == 1 &&
+            other.mode == me.mode) {
+          one += round[o];
+          ++ones;
+        }
+      }
+      if (ones > 0) out[e].to_one_thread.push_back(round[e] / (one / ones));
+    }
+  return out;
+}
+
 namespace {
 
 struct BenchArgs {
@@ -49,6 +77,9 @@ struct BenchArgs {
   std::vector<std::string> prefetch;  // empty: as the case says (run.prefetch)
   std::int64_t steps = 2000;
   std::int64_t warmup = 200;
+  double particle_steps = 0.0;  // > 0: the timed steps of each case are this over its N
+  int rounds = 1;        // the whole list of cases and thread counts, this many times in turn
+  bool per_cpu = false;  // each 1-thread entry once on every CPU of the process, pinned there
   std::string json;
 };
 
@@ -63,24 +94,32 @@ double peak_rss_mib() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;
 }
 
-// Times `args.steps` steps of `sim` (continuing its run) with `threads` threads.
+// Times `args.steps` steps of `sim` (continuing its run) with `threads` threads, after
+// `args.warmup` untimed ones; with --particle-steps P, P / N steps (at least 1) after a tenth as
+// many (at least 2), so that one command times every size for about as long.
 nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int threads,
                          const BenchArgs& args) {
   const engine::Parameters& p = sim.params();
+  std::int64_t timed = args.steps, warmup = args.warmup;
+  if (args.particle_steps > 0.0) {
+    timed = std::max<std::int64_t>(
+        1, std::llround(args.particle_steps / static_cast<double>(p.system.n)));
+    warmup = std::max<std::int64_t>(2, timed / 10);
+  }
   omp_set_num_threads(threads);
   // As in a run between outputs: no pair detail (docs/performance.md).
   sim.set_pair_detail(false);
-  sim.run_steps(args.warmup);
+  sim.run_steps(warmup);
   sim.reset_load_balance();
   const engine::KernelTimers before = sim.timers();
   const auto builds_before = sim.neighbor_builds();
   const double strain0 = sim.strain();
   const double t0 = omp_get_wtime();
-  sim.run_steps(args.steps);
+  sim.run_steps(timed);
   const double seconds = omp_get_wtime() - t0;
   const auto& now = sim.timers();
   const double n = static_cast<double>(p.system.n);
-  const double steps = static_cast<double>(args.steps);
+  const double steps = static_cast<double>(timed);
   std::size_t interacting = 0;
   for (auto s : sim.forces().pair_forces().state) interacting += s != engine::kPairApart;
   const double pair_s = now.pair - before.pair;
@@ -89,7 +128,7 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
                       {"phi", p.system.phi},
                       {"threads", threads},
                       {"prefetch", p.run.prefetch},
-                      {"steps", args.steps},
+                      {"steps", timed},
                       {"seconds", seconds},
                       {"steps_per_second", steps / seconds},
                       {"particle_steps_per_second", steps * n / seconds},
@@ -111,50 +150,167 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
   return j;
 }
 
+std::unique_ptr<engine::Simulation> load_case(const std::string& c, const BenchArgs& args) {
+  if (is_checkpoint_case(c)) {
+    if (!args.overrides.empty())
+      throw InputError(fmt::format("--set cannot change the physics of checkpoint case {}", c));
+    return io::read_checkpoint(c).sim;
+  }
+  const engine::Parameters p = bench_case_params(c, args.overrides);
+  engine::Simulation::validate(p);
+  return std::make_unique<engine::Simulation>(p);
+}
+
+// The CPUs this process may run on (taskset), in increasing order.
+std::vector<int> allowed_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cpus;
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  return cpus;
+}
+
+// Runs the calling thread (the OpenMP team's master) on `cpu`, or on all of `cpus` for -1.
+void pin_master(int cpu, const std::vector<int>& cpus) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (cpu >= 0) {
+    CPU_SET(cpu, &set);
+  } else {
+    for (int c : cpus) CPU_SET(c, &set);
+  }
+  pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+// After several rounds (or pinned entries), per entry: the median speed and its spread over the
+// rounds, and the medians of the ratios of bench_ratios().
+void print_round_summary(const std::vector<std::string>& cases,
+                         const std::vector<std::unique_ptr<engine::Simulation>>& sims,
+                         const std::vector<BenchEntry>& entries,
+                         const std::vector<std::vector<double>>& speed) {
+  const std::size_t rounds = speed.size();
+  std::cout << fmt::format(
+      "\nOver {} round{} (median [min, max]):\n{:<10} {:>7} {:>3} {:>4} {:>4} {:>27} {:>23} "
+      "{:>23}\n",
+      rounds, rounds > 1 ? "s" : "", "case", "N", "thr", "pf", "cpu", "part-steps/s",
+      "/ first case", "/ 1 thread");
+  auto spread = [](const std::vector<double>& v, const char* format) {
+    if (v.empty()) return std::string("-");
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    return fmt::format(fmt::runtime(format), median(v), *lo, *hi);
+  };
+  const std::vector<BenchRatios> ratios = bench_ratios(entries, speed);
+  for (std::size_t e = 0; e < entries.size(); ++e) {
+    const BenchEntry& me = entries[e];
+    std::vector<double> v;
+    for (const auto& round : speed) v.push_back(round[e]);
+    const std::string& c = cases[me.case_index];
+    std::cout << fmt::format(
+        "{:<10} {:>7} {:>3} {:>4} {:>4} {:>27} {:>23} {:>23}\n",
+        c.size() > 10 ? c.substr(c.size() - 10) : c, sims[me.case_index]->params().system.n,
+        me.threads, engine::prefetch_mode_name(me.mode),
+        me.cpu >= 0 ? std::to_string(me.cpu) : "all", spread(v, "{:.4g} [{:.4g}, {:.4g}]"),
+        spread(ratios[e].to_first_case, "{:.3f} [{:.3f}, {:.3f}]"),
+        spread(ratios[e].to_one_thread, "{:.3f} [{:.3f}, {:.3f}]"));
+  }
+}
+
 int run_bench(const BenchArgs& args) {
   std::vector<engine::PrefetchMode> prefetch_modes;  // checked before any packing
   for (const auto& m : args.prefetch) prefetch_modes.push_back(engine::prefetch_mode_from(m));
+  const std::vector<int> cpus = args.per_cpu ? allowed_cpus() : std::vector<int>{};
+  if (args.per_cpu && cpus.empty()) throw InputError("--per-cpu: this process may run on no CPU");
+  // Several rounds, or pinned entries, compare entries in one summary: all cases stay loaded.
+  // Otherwise one case at a time (its peak RSS is then its own, plus the earlier ones').
+  const bool summary = args.rounds > 1 || args.per_cpu;
   nlohmann::json all = nlohmann::json::array();
   std::cout << fmt::format(
       "{:<10} {:>7} {:>5} {:>3} {:>4} {:>11} {:>13} {:>11} {:>12} {:>9} | {:>6} {:>6} {:>6} "
-      "{:>6}\n",
+      "{:>6}{}\n",
       "case", "N", "phi", "thr", "pf", "steps/s", "part-steps/s", "cpu-s/strain", "pair-eval/s",
-      "RSS MiB", "neigh%", "pair%", "reduce%", "integ%");
-  for (const auto& c : args.cases) {
-    // One packing per case (or a checkpoint's state); each thread count continues the same run.
-    std::unique_ptr<engine::Simulation> owned;
-    if (is_checkpoint_case(c)) {
-      if (!args.overrides.empty())
-        throw InputError(fmt::format("--set cannot change the physics of checkpoint case {}", c));
-      owned = io::read_checkpoint(c).sim;
-    } else {
-      const engine::Parameters p = bench_case_params(c, args.overrides);
-      engine::Simulation::validate(p);
-      owned = std::make_unique<engine::Simulation>(p);
-    }
-    engine::Simulation& sim = *owned;
-    const engine::Parameters& p = sim.params();
+      "RSS MiB", "neigh%", "pair%", "reduce%", "integ%", summary ? " | round cpu" : "");
+  std::vector<std::unique_ptr<engine::Simulation>> sims(args.cases.size());
+  std::vector<BenchEntry> entries;
+  auto add_entries = [&](std::size_t ci) {
     std::vector<engine::PrefetchMode> modes = prefetch_modes;
-    if (modes.empty()) modes.push_back(sim.forces().prefetch());
+    if (modes.empty()) modes.push_back(sims[ci]->forces().prefetch());
     for (int t : args.threads)
       for (engine::PrefetchMode mode : modes) {
-        sim.set_prefetch(mode);
-        const auto j = bench_one(c, sim, t, args);
+        if (t == 1 && args.per_cpu) {
+          for (int cpu : cpus) entries.push_back({ci, t, mode, cpu});
+        } else {
+          entries.push_back({ci, t, mode, -1});
+        }
+      }
+  };
+  if (summary) {
+    for (std::size_t ci = 0; ci < args.cases.size(); ++ci) {
+      sims[ci] = load_case(args.cases[ci], args);
+      add_entries(ci);
+    }
+    // The OpenMP team is made now, on every CPU, so that pinning the master for a 1-thread
+    // entry later does not pin the other threads with it.
+    if (args.per_cpu) {
+      omp_set_num_threads(*std::max_element(args.threads.begin(), args.threads.end()));
+#pragma omp parallel
+      {}
+    }
+  }
+  std::vector<std::vector<double>> speed(static_cast<std::size_t>(args.rounds));
+  for (int round = 0; round < args.rounds; ++round) {
+    std::size_t next = 0;  // the entry this round runs next
+    for (std::size_t ci = 0; ci < args.cases.size(); ++ci) {
+      // One packing per case (or a checkpoint's state); each entry continues the same run.
+      if (!summary) {
+        sims[ci] = load_case(args.cases[ci], args);
+        add_entries(ci);
+      }
+      engine::Simulation& sim = *sims[ci];
+      const engine::Parameters& p = sim.params();
+      for (; next < entries.size() && entries[next].case_index == ci; ++next) {
+        const BenchEntry& e = entries[next];
+        if (args.per_cpu) pin_master(e.cpu, cpus);
+        sim.set_prefetch(e.mode);
+        auto j = bench_one(args.cases[ci], sim, e.threads, args);
         const double s = j["seconds"].get<double>();
         const auto& k = j["kernels"];
         std::cout << fmt::format(
             "{:<10} {:>7} {:>5.3f} {:>3} {:>4} {:>11.4g} {:>13.4g} {:>11.4g} {:>12.4g} {:>9.1f} | "
-            "{:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f}\n",
-            c.size() > 10 ? c.substr(c.size() - 10) : c, p.system.n, p.system.phi, t,
-            p.run.prefetch, j["steps_per_second"].get<double>(),
-            j["particle_steps_per_second"].get<double>(), j["cpu_seconds_per_strain"].get<double>(),
+            "{:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f}{}\n",
+            args.cases[ci].size() > 10 ? args.cases[ci].substr(args.cases[ci].size() - 10)
+                                       : args.cases[ci],
+            p.system.n, p.system.phi, e.threads, p.run.prefetch,
+            j["steps_per_second"].get<double>(), j["particle_steps_per_second"].get<double>(),
+            j["cpu_seconds_per_strain"].get<double>(),
             j["pair_evaluations_per_second"].get<double>(), j["peak_rss_mib"].get<double>(),
             100 * k["neighbor"].get<double>() / s, 100 * k["pair"].get<double>() / s,
-            100 * k["reduce"].get<double>() / s, 100 * k["integrate"].get<double>() / s);
+            100 * k["reduce"].get<double>() / s, 100 * k["integrate"].get<double>() / s,
+            summary ? fmt::format(" | {:>5} {:>3}", round + 1,
+                                  e.cpu >= 0 ? std::to_string(e.cpu) : "all")
+                    : "");
         std::cout.flush();
+        speed[static_cast<std::size_t>(round)].push_back(
+            j["particle_steps_per_second"].get<double>());
+        if (summary) {
+          j["round"] = round + 1;
+          j["cpu"] = e.cpu;                  // where it was pinned (-1: not pinned)
+          j["ran_on_cpu"] = sched_getcpu();  // where the master thread ended
+        }
         all.push_back(j);
       }
+      if (!summary) sims[ci].reset();
+    }
   }
+  if (args.per_cpu) pin_master(-1, cpus);
+  if (summary) print_round_summary(args.cases, sims, entries, speed);
   if (!args.json.empty()) std::ofstream(args.json) << all.dump(2) << "\n";
   return 0;
 }
@@ -174,6 +330,18 @@ void register_bench_command(CLI::App& app, int& exit_code) {
                   "case's run.prefetch); e.g. --prefetch on off on off for an A/B in one process");
   cmd->add_option("--steps", args->steps, "timed steps (default 2000)")->check(CLI::PositiveNumber);
   cmd->add_option("--warmup", args->warmup, "untimed steps first (default 200)");
+  cmd->add_option(
+         "--particle-steps", args->particle_steps,
+         "instead of --steps and --warmup: time this many particle-steps per entry "
+         "(steps = this / N, at least 1), after a tenth as many untimed (at least 2 steps)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--rounds", args->rounds,
+                  "go through the whole list of cases and thread counts this many times, in turn, "
+                  "and end with each entry's median and its ratios (default 1)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--per-cpu", args->per_cpu,
+                "run each 1-thread entry once on every CPU the process may use, pinned to it; "
+                "the summary gives each multi-thread entry's ratio to their sum");
   cmd->add_option("--json", args->json, "also write the results as JSON");
   cmd->callback([args, &exit_code]() { exit_code = run_bench(*args); });
 }

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sched.h>
+
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "tests/cli_helpers.hpp"
 
@@ -133,6 +136,37 @@ TEST(Cli, BenchRunsFromACheckpointAndRefusesSetOnIt) {
   EXPECT_NE(bad.output.find("--set"), std::string::npos) << bad.output;
   const auto missing = run_densa("bench " + (dir / "nothing.bin").string() + " --steps 5");
   EXPECT_EQ(missing.code, 2) << missing.output;
+  // Rounds: every entry once per round, 1 thread once on each CPU the process may use (as
+  // this one), then the summary with 2 threads' ratio to 1 thread. 1500 particle-steps are
+  // 5 steps of these 300 particles.
+  cpu_set_t mine;
+  CPU_ZERO(&mine);
+  ASSERT_EQ(sched_getaffinity(0, sizeof mine, &mine), 0);
+  std::vector<int> cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &mine)) cpus.push_back(c);
+  const auto rounds_json = dir / "rounds.json";
+  const auto rounds = run_densa("bench " + ckpt + " --threads 1 2 --per-cpu --rounds 2 " +
+                                "--particle-steps 1500 --json " + rounds_json.string());
+  ASSERT_EQ(rounds.code, 0) << rounds.output;
+  EXPECT_NE(rounds.output.find("Over 2 rounds"), std::string::npos) << rounds.output;
+  EXPECT_NE(rounds.output.find("/ 1 thread"), std::string::npos) << rounds.output;
+  const auto rows = nlohmann::json::parse(testing_support::read_file(rounds_json));
+  const std::size_t per_round = cpus.size() + 1;
+  ASSERT_EQ(rows.size(), 2 * per_round) << rows.dump();
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::size_t e = k % per_round;
+    EXPECT_EQ(rows[k].at("round"), k / per_round + 1) << k;
+    EXPECT_EQ(rows[k].at("steps"), 5) << k;
+    EXPECT_EQ(rows[k].at("threads"), e < cpus.size() ? 1 : 2) << k;
+    EXPECT_EQ(rows[k].at("cpu"), e < cpus.size() ? cpus[e] : -1) << k;
+    if (e < cpus.size()) {
+      EXPECT_EQ(rows[k].at("ran_on_cpu"), cpus[e]) << k;
+    }
+  }
+  const auto no_rounds = run_densa("bench " + ckpt + " --rounds 0");
+  EXPECT_EQ(no_rounds.code, 2) << no_rounds.output;
+  EXPECT_NE(no_rounds.output.find("--rounds"), std::string::npos) << no_rounds.output;
 }
 
 }  // namespace

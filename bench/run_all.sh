@@ -11,8 +11,8 @@
 #    cost per particle-step against N on one core, and 2 threads against the two CPUs alone.
 #    A VM's vCPUs can differ in speed by 1.5x and change within minutes (docs/performance.md),
 #    which separate or unpinned runs mix up.
-# Run it on an otherwise idle machine; it takes about 20 minutes (each N = 1e6 packing alone
-# takes 1.5).
+# Run it on an otherwise idle machine; it takes about 8 minutes (7.4 on the 2-vCPU machine of
+# docs/performance.md; each N = 1e6 packing alone takes about a minute).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 densa=${DENSA:-$here/build/densa}

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -86,6 +87,17 @@ struct BenchArgs {
 // A case ending in .bin is a checkpoint (densa run writes one): its state, without packing.
 bool is_checkpoint_case(const std::string& name) {
   return name.size() > 4 && name.compare(name.size() - 4, 4, ".bin") == 0;
+}
+
+// The case's name in the tables: a checkpoint by its run's directory (DIR/checkpoint.bin ->
+// DIR's last name), anything else as given; the last 14 characters.
+std::string case_label(const std::string& name) {
+  std::string label = name;
+  if (is_checkpoint_case(name)) {
+    const std::filesystem::path dir = std::filesystem::path(name).parent_path();
+    if (!dir.filename().empty()) label = dir.filename().string();
+  }
+  return label.size() > 14 ? label.substr(label.size() - 14) : label;
 }
 
 double peak_rss_mib() {
@@ -198,7 +210,7 @@ void print_round_summary(const std::vector<std::string>& cases,
                          const std::vector<std::vector<double>>& speed) {
   const std::size_t rounds = speed.size();
   std::cout << fmt::format(
-      "\nOver {} round{} (median [min, max]):\n{:<10} {:>7} {:>3} {:>4} {:>4} {:>27} {:>23} "
+      "\nOver {} round{} (median [min, max]):\n{:<14} {:>7} {:>3} {:>4} {:>4} {:>27} {:>23} "
       "{:>23}\n",
       rounds, rounds > 1 ? "s" : "", "case", "N", "thr", "pf", "cpu", "part-steps/s",
       "/ first case", "/ 1 thread");
@@ -212,11 +224,9 @@ void print_round_summary(const std::vector<std::string>& cases,
     const BenchEntry& me = entries[e];
     std::vector<double> v;
     for (const auto& round : speed) v.push_back(round[e]);
-    const std::string& c = cases[me.case_index];
     std::cout << fmt::format(
-        "{:<10} {:>7} {:>3} {:>4} {:>4} {:>27} {:>23} {:>23}\n",
-        c.size() > 10 ? c.substr(c.size() - 10) : c, sims[me.case_index]->params().system.n,
-        me.threads, engine::prefetch_mode_name(me.mode),
+        "{:<14} {:>7} {:>3} {:>4} {:>4} {:>27} {:>23} {:>23}\n", case_label(cases[me.case_index]),
+        sims[me.case_index]->params().system.n, me.threads, engine::prefetch_mode_name(me.mode),
         me.cpu >= 0 ? std::to_string(me.cpu) : "all", spread(v, "{:.4g} [{:.4g}, {:.4g}]"),
         spread(ratios[e].to_first_case, "{:.3f} [{:.3f}, {:.3f}]"),
         spread(ratios[e].to_one_thread, "{:.3f} [{:.3f}, {:.3f}]"));
@@ -233,7 +243,7 @@ int run_bench(const BenchArgs& args) {
   const bool summary = args.rounds > 1 || args.per_cpu;
   nlohmann::json all = nlohmann::json::array();
   std::cout << fmt::format(
-      "{:<10} {:>7} {:>5} {:>3} {:>4} {:>11} {:>13} {:>11} {:>12} {:>9} | {:>6} {:>6} {:>6} "
+      "{:<14} {:>7} {:>5} {:>3} {:>4} {:>11} {:>13} {:>11} {:>12} {:>9} | {:>6} {:>6} {:>6} "
       "{:>6}{}\n",
       "case", "N", "phi", "thr", "pf", "steps/s", "part-steps/s", "cpu-s/strain", "pair-eval/s",
       "RSS MiB", "neigh%", "pair%", "reduce%", "integ%", summary ? " | round cpu" : "");
@@ -283,11 +293,9 @@ int run_bench(const BenchArgs& args) {
         const double s = j["seconds"].get<double>();
         const auto& k = j["kernels"];
         std::cout << fmt::format(
-            "{:<10} {:>7} {:>5.3f} {:>3} {:>4} {:>11.4g} {:>13.4g} {:>11.4g} {:>12.4g} {:>9.1f} | "
+            "{:<14} {:>7} {:>5.3f} {:>3} {:>4} {:>11.4g} {:>13.4g} {:>11.4g} {:>12.4g} {:>9.1f} | "
             "{:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f}{}\n",
-            args.cases[ci].size() > 10 ? args.cases[ci].substr(args.cases[ci].size() - 10)
-                                       : args.cases[ci],
-            p.system.n, p.system.phi, e.threads, p.run.prefetch,
+            case_label(args.cases[ci]), p.system.n, p.system.phi, e.threads, p.run.prefetch,
             j["steps_per_second"].get<double>(), j["particle_steps_per_second"].get<double>(),
             j["cpu_seconds_per_strain"].get<double>(),
             j["pair_evaluations_per_second"].get<double>(), j["peak_rss_mib"].get<double>(),

@@ -84,6 +84,9 @@ constexpr std::size_t kRecordPrefetchAhead = 4;
 // The pair pass offers its threads' busy times to PairRanges::rebalance over windows of this
 // many evaluations.
 constexpr int kBalanceWindow = 20;
+// How many particles ahead the per-particle pass asks for the records another thread wrote
+// (2 threads, measured per trial: +2-5 % at N = 10^3 and 10^4, neutral at 10^5 and 10^6).
+constexpr std::size_t kRemoteRecordsAhead = 8;
 
 namespace {
 
@@ -344,7 +347,8 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
         if (detail) {
           records_from = start[i];
           if (prefetch_records && i + kRecordPrefetchAhead < n)
-            prefetch_pair_records(start.data(), incident.data(), sum, i + kRecordPrefetchAhead);
+            prefetch_pair_records(start[i + kRecordPrefetchAhead],
+                                  start[i + kRecordPrefetchAhead + 1], incident.data(), sum);
         } else {
           // Added up in the pair pass, in pair order (for a cut particle, its home range's
           // pairs, the first terms); cleared for the next evaluation.
@@ -352,6 +356,11 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
           t = particle_sum[i].torque_unit;
           particle_sum[i] = PairSum{};
           if (particle_cut && particle_cut[i]) records_from = records_start[i];
+          // Records another thread wrote come from its cache, a round trip between cores each:
+          // asked for a few particles ahead (docs/performance.md, ninth session).
+          const std::size_t ahead = i + kRemoteRecordsAhead;
+          if (particle_cut && ahead < n && (particle_cut[ahead] & kRecordsElsewhere))
+            prefetch_pair_records(records_start[ahead], start[ahead + 1], incident.data(), sum);
         }
         // Then the records, in pair order: the same sum.
         for (std::uint32_t e = records_from; e < start[i + 1]; ++e) {

@@ -91,16 +91,20 @@ void PairRanges::find_cuts(const PairList& pairs) {
   particle_cut_.assign(n_, 0);
   record_from_.assign(n_, 0);
   pair_cut_.assign(npairs_, 0);
+  std::size_t finisher = 0;  // the range whose thread finishes particle i
   for (std::size_t i = 0; i < n_; ++i) {
+    while (finisher + 1 < ranges_ && i >= particle_bounds_[finisher + 1]) ++finisher;
     if (start[i] == start[i + 1]) continue;
     const std::size_t lo = incident[start[i]] >> 1, hi = incident[start[i + 1] - 1] >> 1;
     const std::size_t home = range_of(lo);
     if (home == range_of(hi)) continue;
-    particle_cut_[i] = 1;
     ++cut_count_;
     std::uint32_t e = start[i];
     while ((incident[e] >> 1) < end(home)) ++e;
     record_from_[i] = e;
+    // Records in ranges home + 1 .. range_of(hi): all in the finisher's own range, or not.
+    const bool elsewhere = range_of(incident[e] >> 1) != finisher || range_of(hi) != finisher;
+    particle_cut_[i] = static_cast<std::uint8_t>(kIsCut | (elsewhere ? kRecordsElsewhere : 0));
     for (; e < start[i + 1]; ++e)
       pair_cut_[incident[e] >> 1] |= (incident[e] & 1U) ? kSecondIsCut : kFirstIsCut;
   }

@@ -27,6 +27,11 @@ enum PairCut : std::uint8_t {
   kSecondIsCut = 2,  // pair k is outside its second particle's home range: a record for it
 };
 
+enum ParticleCut : std::uint8_t {
+  kIsCut = 1,             // the particle's pairs straddle ranges: it has records
+  kRecordsElsewhere = 2,  // and some lie outside the range whose thread finishes it
+};
+
 class PairRanges {
  public:
   // Splits `pairs` into `ranges` ranges (at least 1) by the current shares and finds the cut
@@ -53,7 +58,9 @@ class PairRanges {
   std::size_t particle_end(std::size_t r) const { return particle_bounds_[r + 1]; }
   // Per pair, kFirstIsCut | kSecondIsCut; nullptr when there is one range (nothing is cut).
   const std::uint8_t* pair_cuts() const { return ranges_ > 1 ? pair_cut_.data() : nullptr; }
-  // Per particle, 1 when it is cut; nullptr when there is one range.
+  // Per particle, kIsCut when it is cut, with kRecordsElsewhere when some of its records are
+  // another thread's (range's) pairs, which it then reads from that thread's cache; 0 when not
+  // cut; nullptr when there is one range.
   const std::uint8_t* particle_cuts() const { return ranges_ > 1 ? particle_cut_.data() : nullptr; }
   std::size_t cut_particles() const { return cut_count_; }
   // Per particle (valid for cut ones): its first incidence entry outside its home range, where

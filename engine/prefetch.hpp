@@ -50,13 +50,23 @@ inline void prefetch_partner(const std::uint32_t* second, std::size_t k, const V
   }
 }
 
-// The per-particle pass's reads of particle i's pair records: both cache lines of each
-// 48-byte record (two of three records straddle a line). The records of the pairs where i is
-// second were written one x-layer of cells earlier, megabytes back at N >= 10^5.
-inline void prefetch_pair_records(const std::uint32_t* incident_start,
-                                  const std::uint32_t* incident, const PairSum* sum,
-                                  std::size_t i) {
-  for (std::uint32_t e = incident_start[i]; e < incident_start[i + 1]; ++e) {
+// Asks for the cache line at p in order to write it: taken from another core's cache early,
+// so that the store that follows does not wait for it (x86 PREFETCHW, a hint that changes
+// nothing on processors without it; elsewhere a prefetch for writing).
+inline void prefetch_for_write(const void* p) {
+#if defined(__x86_64__)
+  asm volatile("prefetchw %0" ::"m"(*static_cast<const char*>(p)));
+#else
+  __builtin_prefetch(p, 1);
+#endif
+}
+
+// The per-particle pass's reads of the pair records in incidence entries [from, to): both cache
+// lines of each 48-byte record (two of three records straddle a line). The records of the pairs
+// where i is second were written one x-layer of cells earlier, megabytes back at N >= 10^5.
+inline void prefetch_pair_records(std::uint32_t from, std::uint32_t to,
+                                  const std::uint32_t* incident, const PairSum* sum) {
+  for (std::uint32_t e = from; e < to; ++e) {
     const char* record = reinterpret_cast<const char*>(&sum[incident[e] >> 1]);
     __builtin_prefetch(record);
     __builtin_prefetch(record + sizeof(PairSum) - 1);

@@ -10,9 +10,15 @@
 
 #include "engine/errors.hpp"
 #include "engine/packing.hpp"
+#include "engine/prefetch.hpp"
 #include "engine/time_step.hpp"
 
 namespace densa::engine {
+
+namespace {
+// How many particles ahead the drift asks for the positions it will write (several threads).
+constexpr std::size_t kPositionsAhead = 8;
+}  // namespace
 
 void Simulation::validate(const Parameters& p) {
   auto positive = [](double v, const char* key) {
@@ -288,8 +294,13 @@ void Simulation::step() {
       const auto me = static_cast<std::size_t>(omp_get_thread_num());
       const auto team = static_cast<std::size_t>(omp_get_num_threads());
       for (std::size_t r = me; r < ranges.ranges(); r += team)
-        for (std::size_t i = ranges.particle_begin(r); i < ranges.particle_end(r); ++i)
+        for (std::size_t i = ranges.particle_begin(r); i < ranges.particle_end(r); ++i) {
+          // The other thread read the positions near the seams as partners in the last pair
+          // pass: their lines are asked back a few particles ahead of the stores (2 threads,
+          // measured per trial: +1-2.5 % at N = 10^3 and 10^4; docs/performance.md).
+          if (i + kPositionsAhead < n) prefetch_for_write(position + i + kPositionsAhead);
           drift(i, max_disp2, finite);
+        }
     }
   } else {
 #pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(&& : finite) \

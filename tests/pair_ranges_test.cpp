@@ -32,6 +32,7 @@ TEST(PairRanges, CutParticlesAreThoseWhosePairsLieInTwoRanges) {
   engine::ParticleStore store;
   const engine::PairList list = random_list(600, 18.0, 7, store);
   ASSERT_GT(list.size(), 1000u);
+  std::size_t cut_kinds[2] = {0, 0};  // cut particles with all records at home, or elsewhere
   for (std::size_t ranges : {1u, 2u, 3u, 7u, 103u}) {
     engine::PairRanges pr;
     if (ranges == 3) pr.set_shares({0.7, 0.2, 0.1});  // uneven ranges too
@@ -67,9 +68,20 @@ TEST(PairRanges, CutParticlesAreThoseWhosePairsLieInTwoRanges) {
       cut += expect_cut;
       if (ranges == 1) {
         EXPECT_EQ(pr.particle_cuts(), nullptr);
-      } else {
-        EXPECT_EQ(pr.particle_cuts()[i] != 0, expect_cut) << "particle " << i;
+        continue;
       }
+      // A cut particle's records are its pairs beyond its home range; "elsewhere" when one of
+      // them lies outside the range whose thread finishes the particle.
+      std::size_t finisher = 0;
+      while (!(pr.particle_begin(finisher) <= i && i < pr.particle_end(finisher))) ++finisher;
+      bool elsewhere = false;
+      for (std::size_t r : in[i]) elsewhere = elsewhere || (r != *in[i].begin() && r != finisher);
+      const std::uint8_t want =
+          expect_cut ? static_cast<std::uint8_t>(engine::kIsCut |
+                                                 (elsewhere ? engine::kRecordsElsewhere : 0))
+                     : 0;
+      EXPECT_EQ(pr.particle_cuts()[i], want) << "particle " << i;
+      cut_kinds[want & engine::kRecordsElsewhere ? 1 : 0] += expect_cut;
     }
     EXPECT_EQ(pr.cut_particles(), cut);
     if (ranges == 1) {
@@ -100,6 +112,8 @@ TEST(PairRanges, CutParticlesAreThoseWhosePairsLieInTwoRanges) {
       EXPECT_EQ(pr.records_from()[i], e) << "particle " << i;
     }
   }
+  EXPECT_GT(cut_kinds[0], 0u);
+  EXPECT_GT(cut_kinds[1], 0u);
 }
 
 // A range that took twice as long as the other gets a smaller share: halfway to the split that

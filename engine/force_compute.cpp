@@ -10,6 +10,7 @@
 #include "engine/batch_log.hpp"
 #include "engine/batch_resistances.hpp"
 #include "engine/errors.hpp"
+#include "engine/huge_pages.hpp"
 #include "engine/prefetch.hpp"
 
 namespace densa::engine {
@@ -293,7 +294,7 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   const std::size_t n = p.size();
   ranges_.update(pairs, n, n >= kParallelThreshold ? nthreads : 1);
   if (range_seconds_.size() != ranges_.ranges()) range_seconds_.assign(ranges_.ranges(), 0.0);
-  if (particle_sum_.size() != n) particle_sum_.assign(n, PairSum{});
+  if (particle_sum_.size() != n) assign_on_huge_pages(particle_sum_, n, PairSum{});
   PairSum* particle_sum = particle_sum_.data();
   const std::uint8_t* particle_cut = ranges_.particle_cuts();
   const std::uint32_t* records_start = ranges_.records_from();

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "engine/huge_pages.hpp"
 #include "engine/vec3.hpp"
 
 namespace densa::engine {
@@ -40,9 +41,9 @@ struct PairForces {
   bool detail = false;
 
   void resize(std::size_t n, bool with_detail) {
-    sum.resize(n);
-    state.resize(n);
-    if (with_detail) hydro.resize(n);
+    resize_on_huge_pages(sum, n);
+    resize_on_huge_pages(state, n);
+    if (with_detail) resize_on_huge_pages(hydro, n);
     detail = with_detail;
   }
   // For the readers of the detail: a missing set_pair_detail(true) is a bug.

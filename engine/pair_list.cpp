@@ -5,6 +5,8 @@
 #include <atomic>
 #include <numeric>
 
+#include "engine/huge_pages.hpp"
+
 namespace densa::engine {
 
 namespace {
@@ -71,8 +73,8 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   }
   for (std::size_t i = 0; i < n; ++i) count_[i + 1] += count_[i];
   const std::size_t npairs = count_[n];
-  i_.resize(npairs);
-  j_.resize(npairs);
+  resize_on_huge_pages(i_, npairs);
+  resize_on_huge_pages(j_, npairs);
 #pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t at = count_[i];
@@ -83,7 +85,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     });
   }
 
-  history_.assign(npairs, Vec3{});
+  assign_on_huge_pages(history_, npairs, Vec3{});
   if (!carried.empty()) {
 #pragma omp parallel for schedule(static) if (npairs >= kParallelThreshold)
     for (std::size_t k = 0; k < npairs; ++k) {
@@ -111,13 +113,13 @@ void PairList::remap(const std::vector<std::uint32_t>& order) {
 
 void PairList::build_incidence(std::size_t n) {
   revision_ = next_revision();
-  incident_start_.assign(n + 1, 0);
+  assign_on_huge_pages(incident_start_, n + 1, 0u);
   for (std::size_t k = 0; k < i_.size(); ++k) {
     ++incident_start_[i_[k] + 1];
     ++incident_start_[j_[k] + 1];
   }
   for (std::size_t k = 0; k < n; ++k) incident_start_[k + 1] += incident_start_[k];
-  incident_.resize(2 * i_.size());
+  resize_on_huge_pages(incident_, 2 * i_.size());
   std::vector<std::uint32_t> fill(incident_start_.begin(), incident_start_.end() - 1);
   for (std::size_t k = 0; k < i_.size(); ++k) {
     incident_[fill[i_[k]]++] = static_cast<std::uint32_t>(2 * k);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "engine/huge_pages.hpp"
+
 namespace densa::engine {
 
 namespace {
@@ -88,9 +90,9 @@ void PairRanges::find_cuts(const PairList& pairs) {
   // entries are its records: each flags its side of its pair.
   const auto& start = pairs.incident_start();
   const auto& incident = pairs.incident();
-  particle_cut_.assign(n_, 0);
-  record_from_.assign(n_, 0);
-  pair_cut_.assign(npairs_, 0);
+  assign_on_huge_pages(particle_cut_, n_, {});
+  assign_on_huge_pages(record_from_, n_, {});
+  assign_on_huge_pages(pair_cut_, npairs_, {});
   std::size_t finisher = 0;  // the range whose thread finishes particle i
   for (std::size_t i = 0; i < n_; ++i) {
     while (finisher + 1 < ranges_ && i >= particle_bounds_[finisher + 1]) ++finisher;

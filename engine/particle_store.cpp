@@ -1,31 +1,34 @@
 #include "engine/particle_store.hpp"
 
+#include "engine/huge_pages.hpp"
+
 namespace densa::engine {
 
 namespace {
 template <class T>
 void permute_field(std::vector<T>& field, const std::vector<std::uint32_t>& order) {
-  std::vector<T> out(field.size());
+  std::vector<T> out;
+  resize_on_huge_pages(out, field.size());
   for (std::size_t k = 0; k < order.size(); ++k) out[k] = field[order[k]];
   field.swap(out);
 }
 }  // namespace
 
 void ParticleStore::resize(std::size_t n) {
-  position.resize(n);
-  velocity.resize(n);
-  omega.resize(n);
-  force.resize(n);
-  torque.resize(n);
-  displacement.resize(n);
-  external_force.resize(n);
-  radius.resize(n);
-  mass.resize(n);
-  inertia.resize(n);
-  id.resize(n);
-  type.resize(n);
-  active.resize(n);
-  tumble.resize(n);
+  resize_on_huge_pages(position, n);
+  resize_on_huge_pages(velocity, n);
+  resize_on_huge_pages(omega, n);
+  resize_on_huge_pages(force, n);
+  resize_on_huge_pages(torque, n);
+  resize_on_huge_pages(displacement, n);
+  resize_on_huge_pages(external_force, n);
+  resize_on_huge_pages(radius, n);
+  resize_on_huge_pages(mass, n);
+  resize_on_huge_pages(inertia, n);
+  resize_on_huge_pages(id, n);
+  resize_on_huge_pages(type, n);
+  resize_on_huge_pages(active, n);
+  resize_on_huge_pages(tumble, n);
 }
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {

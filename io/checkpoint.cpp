@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "engine/errors.hpp"
+#include "engine/huge_pages.hpp"
 #include "engine/packing.hpp"
 #include "io/config.hpp"
 
@@ -94,7 +95,8 @@ class Reader {
     const auto n = get<std::uint64_t>();
     if (n > expected_max) corrupt("array length out of range");
     if (n > left_ / sizeof(T)) corrupt("unexpected end of data");
-    std::vector<T> v(n);
+    std::vector<T> v;
+    engine::resize_on_huge_pages(v, n);
     if (n) read(reinterpret_cast<char*>(v.data()), n * sizeof(T));
     return v;
   }

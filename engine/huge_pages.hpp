@@ -1,0 +1,45 @@
+// Transparent huge pages for the large per-particle and per-pair arrays (docs/performance.md,
+// "What makes it fast"). The pair pass gathers its partners from an x-layer of cells away, over
+// hundreds of megabytes at N = 10^6: with 4 KiB pages nearly every gather needs a TLB walk.
+// Linux gives a huge page to an anonymous mapping that asks for it (madvise MADV_HUGEPAGE, what
+// the default THP mode "madvise" of Debian requires) when its 2 MiB-aligned block is first
+// touched. So an array asks before its first write: reserve, advise, then fill.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+namespace densa::engine {
+
+// Advises the 2 MiB-aligned blocks that lie wholly inside [data, data + bytes) (none for a
+// smaller range): no page outside the array is asked for, so the resident size does not grow.
+// A hint: without THP (mode "never", another OS) nothing changes.
+void advise_huge_pages(const void* data, std::size_t bytes);
+
+// v.resize(n), with the new storage advised before it is written when the array must grow
+// (growth by at least 2x, like std::vector's own, so that repeated small growths stay rare).
+template <class T>
+void resize_on_huge_pages(std::vector<T>& v, std::size_t n) {
+  if (n > v.capacity()) {
+    std::vector<T> grown;
+    grown.reserve(std::max(n, 2 * v.size()));
+    advise_huge_pages(grown.data(), n * sizeof(T));
+    grown.assign(v.begin(), v.end());
+    v.swap(grown);
+  }
+  v.resize(n);
+}
+
+// v.assign(n, value), likewise.
+template <class T>
+void assign_on_huge_pages(std::vector<T>& v, std::size_t n, const T& value) {
+  if (n > v.capacity()) {
+    std::vector<T>().swap(v);
+    v.reserve(n);
+    advise_huge_pages(v.data(), n * sizeof(T));
+  }
+  v.assign(n, value);
+}
+
+}  // namespace densa::engine

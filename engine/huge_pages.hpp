@@ -1,9 +1,10 @@
 // Transparent huge pages for the large per-particle and per-pair arrays (docs/performance.md,
-// "What makes it fast"). The pair pass gathers its partners from an x-layer of cells away, over
-// hundreds of megabytes at N = 10^6: with 4 KiB pages nearly every gather needs a TLB walk.
-// Linux gives a huge page to an anonymous mapping that asks for it (madvise MADV_HUGEPAGE, what
-// the default THP mode "madvise" of Debian requires) when its 2 MiB-aligned block is first
-// touched. So an array asks before its first write: reserve, advise, then fill.
+// tenth session: +2.5 % on 2 threads at N = 10^6, neutral elsewhere). At 10^6 the state is
+// about 950 MB and the pair pass gathers its partners from an x-layer of cells away, beyond
+// the reach of the TLB's 4 KiB pages. Linux gives a huge page to an anonymous mapping that asks
+// for it (madvise MADV_HUGEPAGE, which Debian's default THP mode "madvise" requires) when its
+// 2 MiB-aligned block is first touched. So an array asks before its first write: reserve,
+// advise, then fill.
 #pragma once
 
 #include <algorithm>

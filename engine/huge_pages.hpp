@@ -18,14 +18,21 @@ namespace densa::engine {
 // A hint: without THP (mode "never", another OS) nothing changes.
 void advise_huge_pages(const void* data, std::size_t bytes);
 
+// Empty storage with room for `capacity` elements, the blocks of its first n advised.
+template <class T>
+std::vector<T> advised_storage(std::size_t capacity, std::size_t n) {
+  std::vector<T> v;
+  v.reserve(capacity);
+  advise_huge_pages(v.data(), n * sizeof(T));
+  return v;
+}
+
 // v.resize(n), with the new storage advised before it is written when the array must grow
 // (growth by at least 2x, like std::vector's own, so that repeated small growths stay rare).
 template <class T>
 void resize_on_huge_pages(std::vector<T>& v, std::size_t n) {
   if (n > v.capacity()) {
-    std::vector<T> grown;
-    grown.reserve(std::max(n, 2 * v.size()));
-    advise_huge_pages(grown.data(), n * sizeof(T));
+    std::vector<T> grown = advised_storage<T>(std::max(n, 2 * v.size()), n);
     grown.assign(v.begin(), v.end());
     v.swap(grown);
   }
@@ -35,11 +42,7 @@ void resize_on_huge_pages(std::vector<T>& v, std::size_t n) {
 // v.assign(n, value), likewise.
 template <class T>
 void assign_on_huge_pages(std::vector<T>& v, std::size_t n, const T& value) {
-  if (n > v.capacity()) {
-    std::vector<T>().swap(v);
-    v.reserve(n);
-    advise_huge_pages(v.data(), n * sizeof(T));
-  }
+  if (n > v.capacity()) v = advised_storage<T>(n, n);
   v.assign(n, value);
 }
 

@@ -166,7 +166,11 @@ std::unique_ptr<engine::Simulation> load_case(const std::string& c, const BenchA
   if (is_checkpoint_case(c)) {
     if (!args.overrides.empty())
       throw InputError(fmt::format("--set cannot change the physics of checkpoint case {}", c));
-    return io::read_checkpoint(c).sim;
+    // A checkpoint keeps its pair list's order, not its near and far segments
+    // (engine/pair_list.hpp): the list is rebuilt, so that the timed steps take it as a run does.
+    auto sim = io::read_checkpoint(c).sim;
+    sim->refresh();
+    return sim;
   }
   const engine::Parameters p = bench_case_params(c, args.overrides);
   engine::Simulation::validate(p);

@@ -222,8 +222,8 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
       double d2[kPairBatch], d[kPairBatch], inv_d[kPairBatch], xa[kPairBatch], ya[kPairBatch];
       int y_image[kPairBatch], cls[kPairBatch];
       bool lub_on[kPairBatch];
-      for (std::size_t kb = k_begin; kb < k_end; kb += kPairBatch) {
-        const std::size_t m = std::min(kPairBatch, k_end - kb);
+      // Pairs kb .. kb + m (m <= kPairBatch), in three stages.
+      auto batch = [&](std::size_t kb, std::size_t m) __attribute__((always_inline)) {
         // 0. ask for the partners of a batch further on
         if (prefetch_partners) {
           const std::size_t ahead_end = std::min(kb + kPrefetchAhead + m, k_end);
@@ -264,6 +264,33 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
             interact(k, c, r[q], d[q], inv_d[q], y_image[q], lub_on[q], xa[q], ya[q]);
           }
         }
+      };
+      // The range's segments of the list (PairList): near ones in batches; of the far ones, the
+      // few that came into range go through the same stages alone (so the same bits).
+      const std::vector<std::size_t>& seg = pairs.segment_start();
+      std::size_t s = static_cast<std::size_t>(std::upper_bound(seg.begin(), seg.end(), k_begin) -
+                                               seg.begin()) -
+                      1;
+      for (std::size_t k = k_begin; k < k_end; ++s) {
+        const std::size_t seg_end = std::min(seg[s + 1], k_end);
+        if (s % 2 == 0) {
+          for (std::size_t kb = k; kb < seg_end; kb += kPairBatch)
+            batch(kb, std::min(kPairBatch, seg_end - kb));
+        } else {
+          for (std::size_t q = k; q < seg_end; ++q) {
+            if (prefetch_partners && q + kPrefetchAhead < k_end)
+              prefetch_partner(second, q + kPrefetchAhead, position, velocity, omega, type,
+                               sums_out);
+            const std::uint32_t i = first[q], j = second[q];
+            const PairConstants& c = table[2 * (type[i] & 1) + (type[j] & 1)];
+            if (norm2(box.minimum_image(position[i], position[j]).r) < c.reach2) {
+              batch(q, 1);
+            } else {
+              apart(q);
+            }
+          }
+        }
+        k = seg_end;
       }
     }
   }

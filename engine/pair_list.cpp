@@ -52,36 +52,61 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   const std::size_t n = p.size();
   const double search = cutoff.list_distance(max_radius, max_radius);
   cells_.build(p.position, box, search);
-  count_.assign(n + 1, 0);
 
+  // emit(j, near): near when within interaction range now (the list distance without the skin).
   auto visit = [&](std::size_t i, auto&& emit) {
     const Vec3 ri = p.position[i];
     const double ai = p.radius[i];
     cells_.for_each_candidate(ri, box, [&](std::uint32_t j) {
       if (!lists_pair(i, j, n)) return;
       const double rc = cutoff.list_distance(ai, p.radius[j]);
+      const double reach = rc - cutoff.skin;
       const Vec3 d = box.minimum_image(ri, p.position[j]).r;
-      if (norm2(d) < rc * rc) emit(j);
+      const double d2 = norm2(d);
+      if (d2 < rc * rc) emit(j, d2 < reach * reach);
     });
   };
 
+  // Per particle, its near and far pairs; then their places: block by block, the block's near
+  // pairs in particle order, then its far ones.
+  count_.assign(n, 0);
+  far_count_.assign(n, 0);
 #pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    visit(i, [&](std::uint32_t) { ++c; });
-    count_[i + 1] = c;
+    std::uint32_t near = 0, far = 0;
+    visit(i, [&](std::uint32_t, bool is_near) { ++(is_near ? near : far); });
+    count_[i] = near;
+    far_count_[i] = far;
   }
-  for (std::size_t i = 0; i < n; ++i) count_[i + 1] += count_[i];
-  const std::size_t npairs = count_[n];
+  const std::size_t blocks = (n + kBlockParticles - 1) / kBlockParticles;
+  segment_start_.assign(2 * blocks + 1, 0);
+  std::size_t at = 0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t lo = b * kBlockParticles, hi = std::min(n, lo + kBlockParticles);
+    segment_start_[2 * b] = at;
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::uint32_t c = count_[i];
+      count_[i] = static_cast<std::uint32_t>(at);
+      at += c;
+    }
+    segment_start_[2 * b + 1] = at;
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::uint32_t c = far_count_[i];
+      far_count_[i] = static_cast<std::uint32_t>(at);
+      at += c;
+    }
+  }
+  segment_start_[2 * blocks] = at;
+  const std::size_t npairs = at;
   resize_on_huge_pages(i_, npairs);
   resize_on_huge_pages(j_, npairs);
 #pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t at = count_[i];
-    visit(i, [&](std::uint32_t j) {
-      i_[at] = static_cast<std::uint32_t>(i);
-      j_[at] = j;
-      ++at;
+    std::uint32_t near_at = count_[i], far_at = far_count_[i];
+    visit(i, [&](std::uint32_t j, bool is_near) {
+      const std::uint32_t k = is_near ? near_at++ : far_at++;
+      i_[k] = static_cast<std::uint32_t>(i);
+      j_[k] = j;
     });
   }
 
@@ -133,6 +158,7 @@ void PairList::assign(std::vector<std::uint32_t> i, std::vector<std::uint32_t> j
   j_ = std::move(j);
   history_ = std::move(xi);
   builds_ = builds;
+  segment_start_ = {0, i_.size(), i_.size()};
   build_incidence(n_particles);
 }
 

@@ -1,9 +1,18 @@
 // The Verlet half list of interacting pairs with its per-pair contact history, and the
 // incidence lists that let every particle sum its own pairs in a fixed order (no atomics,
 // results independent of the thread count). Pairs are grouped by the particle that lists them
-// (first), in store order; each pair is listed by the particle from which the other lies less
-// than half the store ahead, cyclically (pair_list.cpp). History (the tangential spring xi) is
-// keyed by particle ids, so it survives rebuilds, sorting and periodic wrapping.
+// (first), in store order, block by block (below); each pair is listed by the particle from which
+// the other lies less than half the store ahead, cyclically (pair_list.cpp). History (the
+// tangential spring xi) is keyed by particle ids, so it survives rebuilds, sorting and periodic
+// wrapping.
+//
+// Within the grouping, the list is laid out in blocks of kBlockParticles listing particles: each
+// block's pairs that were within interaction range at the build ("near": centre distance below
+// a_i + a_j + h_cut a', the list distance without the skin) come first, in particle order, then
+// its other pairs ("far": in the skin), likewise. The pair pass takes the near ones in batches
+// and only checks the distance of the far ones, few of which come into range before the next
+// rebuild (docs/performance.md, eleventh session: the branch on "in range" is then nearly
+// always right). Which segment a pair is in changes the speed, never the result.
 #pragma once
 
 #include <cstdint>
@@ -27,6 +36,8 @@ struct PairCutoff {
 
 class PairList {
  public:
+  static constexpr std::size_t kBlockParticles = 256;
+
   // Rebuilds the list for the current positions; history of surviving pairs is carried over.
   void build(const ParticleStore& p, const LeesEdwardsBox& box, const PairCutoff& cutoff,
              double max_radius);
@@ -41,6 +52,10 @@ class PairList {
   // each entry = 2*pair + side (side 0: k is first, 1: k is second), in increasing pair order.
   const std::vector<std::uint32_t>& incident_start() const { return incident_start_; }
   const std::vector<std::uint32_t>& incident() const { return incident_; }
+
+  // Segment s holds pairs segment_start()[s] .. segment_start()[s + 1]: even s near, odd s far
+  // (an odd number of bounds; after assign(), one near segment holds the whole list).
+  const std::vector<std::size_t>& segment_start() const { return segment_start_; }
 
   std::int64_t builds() const { return builds_; }
   // Changes whenever the pairs or their incidence change (build, remap, assign), and differs
@@ -62,7 +77,8 @@ class PairList {
   std::vector<std::uint32_t> i_, j_;
   std::vector<Vec3> history_;
   std::vector<std::uint32_t> incident_start_, incident_;
-  std::vector<std::uint32_t> count_;
+  std::vector<std::uint32_t> count_, far_count_;
+  std::vector<std::size_t> segment_start_{0, 0, 0};
   std::int64_t builds_ = 0;
   std::uint64_t revision_ = 0;
 };

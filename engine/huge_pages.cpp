@@ -1,6 +1,9 @@
 #include "engine/huge_pages.hpp"
 
 #include <sys/mman.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <cstdint>
 
@@ -18,6 +21,12 @@ void advise_huge_pages(const void* data, std::size_t bytes) {
 #else
   (void)data;
   (void)bytes;
+#endif
+}
+
+void map_large_allocations() {
+#if defined(__GLIBC__)
+  (void)mallopt(M_MMAP_THRESHOLD, 128 * 1024);
 #endif
 }
 

@@ -18,6 +18,14 @@ namespace densa::engine {
 // A hint: without THP (mode "never", another OS) nothing changes.
 void advise_huge_pages(const void* data, std::size_t bytes);
 
+// Makes every allocation of 128 KiB or more its own mapping, returned to the system when freed.
+// By default glibc raises that threshold after the first such free (up to 32 MiB), and later
+// large arrays then come from the heap, whose freed parts stay resident: with the pair list's
+// layout of the eleventh session, the packing's and the rebuilds' temporaries added 43 MB to
+// the peak RSS at N = 10^6 (docs/performance.md). Call once, at the start of the program. A
+// no-op without glibc.
+void map_large_allocations();
+
 // Empty storage with room for `capacity` elements, the blocks of its first n advised.
 template <class T>
 std::vector<T> advised_storage(std::size_t capacity, std::size_t n) {

@@ -4,8 +4,12 @@
 
 #include <gtest/gtest.h>
 #include <sys/mman.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <numeric>
 #include <sstream>
@@ -115,6 +119,28 @@ TEST(HugePages, AnAdvisedArrayGetsHugePagesWhereTheKernelGivesThem) {
   for (const Mapping& m : mappings_in(at, at + v.size() * sizeof(std::uint64_t)))
     huge_kib += m.huge_kib;
   EXPECT_GT(huge_kib, 0u) << "THP mode " << mode;
+}
+
+// A large array freed and allocated again is again its own mapping (so freeing it gives its pages
+// back), where glibc by default would have raised its threshold above it at the first free and
+// served the second from the heap.
+TEST(HugePages, LargeAllocationsStayMappingsAfterAFree) {
+#if defined(__GLIBC__)
+  densa::engine::map_large_allocations();
+  constexpr std::size_t kBytes = 3 * kMiB;
+  void* first = std::malloc(kBytes);
+  ASSERT_NE(first, nullptr);
+  static_cast<volatile char*>(first)[0] = 1;
+  std::free(first);
+  const std::size_t mapped_before = mallinfo2().hblks;
+  void* second = std::malloc(kBytes);
+  ASSERT_NE(second, nullptr);
+  EXPECT_EQ(mallinfo2().hblks, mapped_before + 1);
+  std::free(second);
+  EXPECT_EQ(mallinfo2().hblks, mapped_before);
+#else
+  GTEST_SKIP() << "not glibc";
+#endif
 }
 
 }  // namespace

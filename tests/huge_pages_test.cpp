@@ -124,8 +124,17 @@ TEST(HugePages, AnAdvisedArrayGetsHugePagesWhereTheKernelGivesThem) {
 // A large array freed and allocated again is again its own mapping (so freeing it gives its pages
 // back), where glibc by default would have raised its threshold above it at the first free and
 // served the second from the heap.
+// (Under ASan or TSan malloc is the sanitizer's, which glibc's settings do not reach.)
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define DENSA_SANITIZER_MALLOC 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define DENSA_SANITIZER_MALLOC 1
+#endif
 TEST(HugePages, LargeAllocationsStayMappingsAfterAFree) {
-#if defined(__GLIBC__)
+#if defined(__GLIBC__) && !defined(DENSA_SANITIZER_MALLOC)
   densa::engine::map_large_allocations();
   constexpr std::size_t kBytes = 3 * kMiB;
   void* first = std::malloc(kBytes);
@@ -139,7 +148,7 @@ TEST(HugePages, LargeAllocationsStayMappingsAfterAFree) {
   std::free(second);
   EXPECT_EQ(mallinfo2().hblks, mapped_before);
 #else
-  GTEST_SKIP() << "not glibc";
+  GTEST_SKIP() << "malloc is not glibc's here";
 #endif
 }
 

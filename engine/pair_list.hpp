@@ -3,8 +3,9 @@
 // results independent of the thread count). Pairs are grouped by the particle that lists them
 // (first), in store order, block by block (below); each pair is listed by the particle from which
 // the other lies less than half the store ahead, cyclically (pair_list.cpp). History (the
-// tangential spring xi) is keyed by particle ids, so it survives rebuilds, sorting and periodic
-// wrapping.
+// tangential spring xi) is carried from the old list to the new one by the pair's two places in
+// the store; remap() keeps those current when the store is sorted, so a spring survives
+// rebuilds, sorting and periodic wrapping.
 //
 // Within the grouping, the list is laid out in blocks of kBlockParticles listing particles: each
 // block's pairs that were within interaction range at the build ("near": centre distance below

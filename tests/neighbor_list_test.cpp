@@ -57,6 +57,40 @@ TEST(NeighborList, MatchesBruteForceAtAnyOffsetWithOneAndTwoThreads) {
   }
 }
 
+// The build searches in one chunk of particles per thread and copies the chunks into the block
+// layout; 3 threads cut 1000 particles inside blocks of 256. The list must be the same, pair for
+// pair, whatever the chunks: the run's bits depend on its order.
+TEST(NeighborList, SameListInTheSameOrderWithOneTwoOrThreeThreads) {
+  const double L = 19.0;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, L);
+  std::vector<testing_support::Sphere> s(1000);
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    s[k].position = {u(rng), u(rng), u(rng)};
+    s[k].radius = (k % 3) ? 1.0 : 1.4;
+  }
+  const auto store = testing_support::make_store(s, 1.0);
+  engine::LeesEdwardsBox box(L, 1e-3);
+  box.set_strain(0.3);
+  const engine::PairCutoff cutoff{0.5, 0.2};
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  engine::PairList one;
+  one.build(store, box, cutoff, 1.4);
+  ASSERT_GT(one.size(), 2000u);
+  ASSERT_GT(one.segment_start().size(), 7u);  // 4 blocks: 9 bounds
+  for (int threads : {2, 3}) {
+    omp_set_num_threads(threads);
+    engine::PairList list;
+    list.build(store, box, cutoff, 1.4);
+    EXPECT_EQ(list.first(), one.first()) << threads << " threads";
+    EXPECT_EQ(list.second(), one.second()) << threads << " threads";
+    EXPECT_EQ(list.segment_start(), one.segment_start()) << threads << " threads";
+    EXPECT_EQ(list.incident(), one.incident()) << threads << " threads";
+  }
+  omp_set_num_threads(threads_before);
+}
+
 TEST(NeighborList, IncidenceListsEveryPairOfEveryParticleInPairOrder) {
   const double L = 12.0;
   std::mt19937_64 rng(3);

@@ -319,7 +319,8 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   const double runs = activity.runs_since_start(time);
   const Vec3 vorticity = box.flow_vorticity();
   const std::size_t n = p.size();
-  ranges_.update(pairs, n, n >= kParallelThreshold ? nthreads : 1);
+  const bool in_team = opens_team(n);
+  ranges_.update(pairs, n, in_team ? nthreads : 1);
   if (range_seconds_.size() != ranges_.ranges()) range_seconds_.assign(ranges_.ranges(), 0.0);
   if (particle_sum_.size() != n) assign_on_huge_pages(particle_sum_, n, PairSum{});
   PairSum* particle_sum = particle_sum_.data();
@@ -334,8 +335,8 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   bool finite = true;
   double t1 = t0;
 
-#pragma omp parallel if (n >= kParallelThreshold)
-  {
+  // The pass, run by each thread of the team (or alone, without a region: opens_team).
+  auto pass = [&] {
     // ---- pair pass ------------------------------------------------------------------------
     double thread_max_overlap = 0.0;
     const double busy_from = omp_get_wtime();
@@ -420,6 +421,12 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
       }
 #pragma omp critical(densa_finite)
     finite = finite && thread_finite;
+  };
+  if (in_team) {
+#pragma omp parallel
+    pass();
+  } else {
+    pass();
   }
   const double t2 = omp_get_wtime();
   pair_seconds += t1 - t0;

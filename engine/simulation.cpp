@@ -302,9 +302,10 @@ void Simulation::step() {
           drift(i, max_disp2, finite);
         }
     }
+  } else if (opens_team(n)) {
+#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(&& : finite)
+    for (std::size_t i = 0; i < n; ++i) drift(i, max_disp2, finite);
   } else {
-#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(&& : finite) \
-    if (n >= kParallelThreshold)
     for (std::size_t i = 0; i < n; ++i) drift(i, max_disp2, finite);
   }
   timers_.integrate += omp_get_wtime() - t0;

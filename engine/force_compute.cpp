@@ -359,9 +359,8 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
     // One range per thread (the whole team): the busy time is that range's.
     if (static_cast<std::size_t>(omp_get_num_threads()) == ranges_.ranges())
       range_seconds_[me] += busy;
-#pragma omp critical(densa_max_overlap)
-    if (thread_max_overlap > max_overlap) max_overlap = thread_max_overlap;
-#pragma omp barrier
+    thread_result_[me].max_overlap = thread_max_overlap;
+    barrier_.wait(omp_get_num_threads());
 #pragma omp master
     t1 = omp_get_wtime();
 
@@ -419,14 +418,24 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
         }
         thread_finite = thread_finite && std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
       }
-#pragma omp critical(densa_finite)
-    finite = finite && thread_finite;
+    thread_result_[me].finite = thread_finite;
   };
+  if (thread_result_.size() < nthreads) thread_result_.resize(nthreads);
+  int team_size = 1;
   if (in_team) {
 #pragma omp parallel
-    pass();
+    {
+#pragma omp master
+      team_size = omp_get_num_threads();
+      pass();
+    }
   } else {
     pass();
+  }
+  for (int r = 0; r < team_size; ++r) {
+    const ThreadResult& result = thread_result_[static_cast<std::size_t>(r)];
+    max_overlap = std::max(max_overlap, result.max_overlap);
+    finite = finite && result.finite;
   }
   const double t2 = omp_get_wtime();
   pair_seconds += t1 - t0;

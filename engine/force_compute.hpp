@@ -22,6 +22,7 @@
 #include "engine/parameters.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/prefetch.hpp"
+#include "engine/spin_barrier.hpp"
 
 namespace densa::engine {
 
@@ -96,6 +97,15 @@ class ForceCompute {
                  double& max_overlap);
   std::vector<double> thread_pair_seconds_;
   std::vector<double> range_seconds_;  // per range, in the current balance window
+  // Between the pair pass and the particle pass; each thread's largest overlap and health, one
+  // cache line each, combined after the pass (no critical section: an uncontended one is cheap,
+  // a contended one sleeps in the kernel).
+  SpinBarrier barrier_;
+  struct alignas(64) ThreadResult {
+    double max_overlap = 0.0;
+    bool finite = true;
+  };
+  std::vector<ThreadResult> thread_result_;
   int balance_window_ = 0;
 };
 

@@ -300,6 +300,21 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
 ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEdwardsBox& box,
                                  const Activity& activity, double time, double dt, double half_kick,
                                  bool detail) {
+  ForceStats stats;
+  evaluate(nullptr, stats, p, pairs, box, activity, time, dt, half_kick, detail);
+  return stats;
+}
+
+bool ForceCompute::compute_after(Opening& opening, ForceStats& stats, ParticleStore& p,
+                                 PairList& pairs, const LeesEdwardsBox& box,
+                                 const Activity& activity, double time, double dt, double half_kick,
+                                 bool detail) {
+  return evaluate(&opening, stats, p, pairs, box, activity, time, dt, half_kick, detail);
+}
+
+bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& p, PairList& pairs,
+                            const LeesEdwardsBox& box, const Activity& activity, double time,
+                            double dt, double half_kick, bool detail) {
   const double t0 = omp_get_wtime();
   pair_forces_.resize(pairs.size(), detail);
   // Pair constants depend only on the two size classes: a 2x2 table, refreshed when the pair
@@ -333,10 +348,18 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   const bool prefetch_records = prefetch_records_;
   double max_overlap = 0.0;
   bool finite = true;
-  double t1 = t0;
+  double t1 = t0, t_opened = t0;
 
   // The pass, run by each thread of the team (or alone, without a region: opens_team).
   auto pass = [&] {
+    const auto me = static_cast<std::size_t>(omp_get_thread_num());
+    if (opening) {
+      opening->run(omp_get_thread_num(), omp_get_num_threads());
+      barrier_.wait(omp_get_num_threads());
+#pragma omp master
+      t_opened = omp_get_wtime();
+      if (!opening->proceed(omp_get_num_threads())) return;
+    }
     // ---- pair pass ------------------------------------------------------------------------
     double thread_max_overlap = 0.0;
     const double busy_from = omp_get_wtime();
@@ -354,7 +377,6 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
       }
     }
     const double busy = omp_get_wtime() - busy_from;
-    const auto me = static_cast<std::size_t>(omp_get_thread_num());
     thread_pair_seconds_[me] += busy;
     // One range per thread (the whole team): the busy time is that range's.
     if (static_cast<std::size_t>(omp_get_num_threads()) == ranges_.ranges())
@@ -432,13 +454,16 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
   } else {
     pass();
   }
+  opening_seconds = t_opened - t0;
+  opening_team = team_size;
+  if (opening && !opening->proceed(team_size)) return false;
   for (int r = 0; r < team_size; ++r) {
     const ThreadResult& result = thread_result_[static_cast<std::size_t>(r)];
     max_overlap = std::max(max_overlap, result.max_overlap);
     finite = finite && result.finite;
   }
   const double t2 = omp_get_wtime();
-  pair_seconds += t1 - t0;
+  pair_seconds += t1 - t_opened;
   reduce_seconds += t2 - t1;
   // Every kBalanceWindow evaluations, the threads' shares of the pairs may move towards their
   // speeds (PairRanges::rebalance).
@@ -448,10 +473,9 @@ ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEd
     balance_window_ = 0;
   }
 
-  ForceStats stats;
   stats.max_overlap = max_overlap;
   stats.finite = finite;
-  return stats;
+  return true;
 }
 
 }  // namespace densa::engine

@@ -43,6 +43,28 @@ class ForceCompute {
                      const Activity& activity, double time, double dt, double half_kick = 0.0,
                      bool detail = true);
 
+  // What a step does on every thread before its force pass, inside the pass's parallel region,
+  // so that a step opens one region, not two (libgomp's fork and join each end in a system call:
+  // docs/performance.md, twelfth session): run(thread, team) on each thread, a barrier, then
+  // proceed(team) on each, which must give every thread the same answer (it reads what all
+  // run() calls wrote); false skips the pass.
+  class Opening {
+   public:
+    virtual void run(int thread, int team) = 0;
+    virtual bool proceed(int team) const = 0;
+
+   protected:
+    ~Opening() = default;
+  };
+  // compute() after `opening`, in the same region. False when opening.proceed() said no: then
+  // nothing was computed, and the caller computes the forces (compute()) once it is ready.
+  // opening_seconds: the time to the end of the opening (and its barrier).
+  bool compute_after(Opening& opening, ForceStats& stats, ParticleStore& particles, PairList& pairs,
+                     const LeesEdwardsBox& box, const Activity& activity, double time, double dt,
+                     double half_kick, bool detail);
+  double opening_seconds = 0.0;
+  int opening_team = 1;  // how many threads ran the last opening
+
   const PairForces& pair_forces() const { return pair_forces_; }
   // The contact part of pair k's force at the last evaluation (k touching: state has
   // kPairContact), from the positions and the updated spring, exactly as the step applied it.
@@ -92,6 +114,9 @@ class ForceCompute {
   PairConstants constants_[2][2];  // by size class (type & 1) of i and j
   std::int64_t table_build_ = -1;
   void refresh_constants(const ParticleStore& particles);
+  bool evaluate(Opening* opening, ForceStats& stats, ParticleStore& particles, PairList& pairs,
+                const LeesEdwardsBox& box, const Activity& activity, double time, double dt,
+                double half_kick, bool detail);
   template <bool kLubrication, bool kDetail>
   void pair_pass(ParticleStore& particles, PairList& pairs, const LeesEdwardsBox& box, double dt,
                  double& max_overlap);

@@ -247,74 +247,118 @@ void Simulation::throw_non_finite_motion() const {
 }
 
 void Simulation::step() {
-  const double t0 = omp_get_wtime();
   ParticleStore& p = particles_;
-  const std::size_t n = p.size();
-  const double half = 0.5 * dt_;
-  const double dt = dt_;
-  const double rate = params_.shear.rate;
   // Next clock first: the box offset at t(n+1) is used by wrap() and the forces.
   ++step_;
   time_ = static_cast<double>(step_) * dt_;
   box_.set_strain(strain());
-  const LeesEdwardsBox box = box_;
-  Vec3* position = p.position.data();
-  Vec3* velocity = p.velocity.data();
-  Vec3* omega = p.omega.data();
-  Vec3* displacement = p.displacement.data();
-  const Vec3* force = p.force.data();
-  const Vec3* torque = p.torque.data();
-  const double* mass = p.mass.data();
-  const double* inertia = p.inertia.data();
-  double max_disp2 = 0.0;
-  bool finite = true;
+
   // Opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
-  // u += dt/2 F/m, w += dt/2 T/I, r += dt u.
-  auto drift = [&](std::size_t i, double& disp2, bool& ok) __attribute__((always_inline)) {
-    velocity[i] += (half / mass[i]) * force[i];
-    omega[i] += (half / inertia[i]) * torque[i];
-    // Non-affine displacement (for the skin criterion): (u - rate y x) dt.
-    Vec3 na = velocity[i];
-    na.x -= rate * position[i].y;
-    displacement[i] += dt * na;
-    disp2 = std::max(disp2, norm2(displacement[i]));
-    position[i] += dt * velocity[i];
-    box.wrap(position[i], velocity[i]);
-    const Vec3 r = position[i], u = velocity[i];
-    ok = ok && std::isfinite(r.x + r.y + r.z + u.x + u.y + u.z);
-  };
-  // Each thread drifts the particles it finished in the last force pass (PairRanges): it wrote
-  // their forces and velocities, and its next pair pass reads them first, so they stay in its
-  // cache (docs/performance.md: +3-5 % on 2 threads at N = 10^4). Particles are independent
-  // here: any split gives the same bits.
-  const PairRanges& ranges = forces_.pair_ranges();
-  if (ranges.ranges() > 1 && ranges.particle_end(ranges.ranges() - 1) == n) {
-#pragma omp parallel reduction(max : max_disp2) reduction(&& : finite)
-    {
-      const auto me = static_cast<std::size_t>(omp_get_thread_num());
-      const auto team = static_cast<std::size_t>(omp_get_num_threads());
-      for (std::size_t r = me; r < ranges.ranges(); r += team)
-        for (std::size_t i = ranges.particle_begin(r); i < ranges.particle_end(r); ++i) {
-          // The other thread read the positions near the seams as partners in the last pair
-          // pass: their lines are asked back a few particles ahead of the stores (2 threads,
-          // measured per trial: +1-2.5 % at N = 10^3 and 10^4; docs/performance.md).
-          if (i + kPositionsAhead < n) prefetch_for_write(position + i + kPositionsAhead);
-          drift(i, max_disp2, finite);
-        }
+  // u += dt/2 F/m, w += dt/2 T/I, r += dt u. Run by the force pass's threads in its parallel
+  // region, before the pair pass (ForceCompute::Opening): one region per step.
+  struct Drift final : ForceCompute::Opening {
+    const Simulation& sim;
+    ParticleStore& p;
+    const PairRanges& ranges;
+    std::vector<DriftResult>& result;
+    const LeesEdwardsBox box;
+    const double half, dt, rate;
+
+    Drift(const Simulation& s, ParticleStore& store, const PairRanges& r,
+          std::vector<DriftResult>& out)
+        : sim(s),
+          p(store),
+          ranges(r),
+          result(out),
+          box(s.box_),
+          half(0.5 * s.dt_),
+          dt(s.dt_),
+          rate(s.params_.shear.rate) {}
+
+    void run(int thread, int team) override {
+      const std::size_t n = p.size();
+      Vec3* position = p.position.data();
+      Vec3* velocity = p.velocity.data();
+      Vec3* omega = p.omega.data();
+      Vec3* displacement = p.displacement.data();
+      const Vec3* force = p.force.data();
+      const Vec3* torque = p.torque.data();
+      const double* mass = p.mass.data();
+      const double* inertia = p.inertia.data();
+      double disp2 = 0.0;
+      bool ok = true;
+      auto drift = [&](std::size_t i) __attribute__((always_inline)) {
+        velocity[i] += (half / mass[i]) * force[i];
+        omega[i] += (half / inertia[i]) * torque[i];
+        // Non-affine displacement (for the skin criterion): (u - rate y x) dt.
+        Vec3 na = velocity[i];
+        na.x -= rate * position[i].y;
+        displacement[i] += dt * na;
+        disp2 = std::max(disp2, norm2(displacement[i]));
+        position[i] += dt * velocity[i];
+        box.wrap(position[i], velocity[i]);
+        const Vec3 r = position[i], u = velocity[i];
+        ok = ok && std::isfinite(r.x + r.y + r.z + u.x + u.y + u.z);
+      };
+      const auto me = static_cast<std::size_t>(thread), size = static_cast<std::size_t>(team);
+      // Each thread drifts the particles it finished in the last force pass (PairRanges): it
+      // wrote their forces and velocities, and its next pair pass reads them first, so they stay
+      // in its cache (docs/performance.md: +3-5 % on 2 threads at N = 10^4). Particles are
+      // independent here: any split gives the same bits.
+      if (ranges.ranges() > 1 && ranges.particle_end(ranges.ranges() - 1) == n) {
+        for (std::size_t r = me; r < ranges.ranges(); r += size)
+          for (std::size_t i = ranges.particle_begin(r); i < ranges.particle_end(r); ++i) {
+            // The other thread read the positions near the seams as partners in the last pair
+            // pass: their lines are asked back a few particles ahead of the stores (2 threads,
+            // measured per trial: +1-2.5 % at N = 10^3 and 10^4; docs/performance.md).
+            if (i + kPositionsAhead < n) prefetch_for_write(position + i + kPositionsAhead);
+            drift(i);
+          }
+      } else {
+        for (std::size_t i = n * me / size; i < n * (me + 1) / size; ++i) drift(i);
+      }
+      result[me].max_disp2 = disp2;
+      result[me].finite = ok;
     }
-  } else if (opens_team(n)) {
-#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(&& : finite)
-    for (std::size_t i = 0; i < n; ++i) drift(i, max_disp2, finite);
-  } else {
-    for (std::size_t i = 0; i < n; ++i) drift(i, max_disp2, finite);
-  }
-  timers_.integrate += omp_get_wtime() - t0;
-  // Nothing downstream (images, cells, pairs) is defined for a position that is not a number. (A
-  // spin that is not a number goes into the pair forces, whose health check names the pair.)
-  if (!finite) throw_non_finite_motion();
-  if (needs_rebuild(max_disp2)) rebuild_neighbors();
+
+    // The forces follow in the same region unless a position is not a number or the list
+    // needs a rebuild (both seen alike by every thread: they read the same results).
+    bool proceed(int team) const override {
+      const DriftResult all = combined(team);
+      return all.finite && !sim.needs_rebuild(all.max_disp2);
+    }
+
+    DriftResult combined(int team) const {
+      DriftResult all;
+      for (int t = 0; t < team; ++t) {
+        all.max_disp2 = std::max(all.max_disp2, result[static_cast<std::size_t>(t)].max_disp2);
+        all.finite = all.finite && result[static_cast<std::size_t>(t)].finite;
+      }
+      return all;
+    }
+  };
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  if (drift_result_.size() < threads) drift_result_.resize(threads);
+  Drift drift(*this, p, forces_.pair_ranges(), drift_result_);
+
   // Forces at t(n+1) and, in the same pass, the closing half kick u += dt/2 F/m.
-  evaluate_forces(half, pair_detail_);
+  const double half = 0.5 * dt_;
+  const bool done = forces_.compute_after(drift, last_stats_, p, pairs_, box_, activity_, time_,
+                                          dt_, half, pair_detail_);
+  timers_.integrate += forces_.opening_seconds;
+  if (done) {
+    timers_.pair += forces_.pair_seconds;
+    timers_.reduce += forces_.reduce_seconds;
+    forces_.pair_seconds = forces_.reduce_seconds = 0.0;
+  } else {
+    const DriftResult all = drift.combined(forces_.opening_team);
+    // Nothing downstream (images, cells, pairs) is defined for a position that is not a number.
+    // (A spin that is not a number goes into the pair forces, whose health check names the
+    // pair.)
+    if (!all.finite) throw_non_finite_motion();
+    rebuild_neighbors();
+    evaluate_forces(half, pair_detail_);
+  }
   check_health(last_stats_);
 }
 

@@ -106,6 +106,13 @@ class Simulation {
   ForceCompute forces_;
   Activity activity_;
   ForceStats last_stats_;
+  // Each thread's part of the drift's skin criterion and health (Simulation::step), one cache
+  // line each.
+  struct alignas(64) DriftResult {
+    double max_disp2 = 0.0;
+    bool finite = true;
+  };
+  std::vector<DriftResult> drift_result_;
   KernelTimers timers_;
   double dt_ = 0.0;
   double time_ = 0.0;

@@ -76,7 +76,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   // marks the near ones) and counts them per particle; once the places are known (block by
   // block, the block's near pairs in particle order, then its far ones), the chunks are copied
   // there. The list is the same whatever the chunks. (Searching the cells twice, once to count
-  // and once to fill, took 40 % longer.)
+  // and once to fill, took 40-60 % longer.)
   constexpr std::uint32_t kNear = 0x80000000u;
   count_.assign(n, 0);
   far_count_.assign(n, 0);

@@ -14,10 +14,11 @@ inline constexpr std::size_t kParallelThreshold = 256;
 
 // Whether a per-step loop over `items` opens a parallel region at all. With a team of one it
 // does not: a region that runs on one thread (even `if (false)`) still ends in a futex system
-// call in libgomp, and so does each barrier in it, 1.1-1.2 us each where system calls are slow
-// (as in this project's VM: 3 per step, 2-3 % of a step at N = 10^3; docs/performance.md,
-// twelfth session). The code that skips the region runs the same body, whose orphaned barriers
-// and critical sections are then no-ops: the same bits.
+// call in libgomp, and so does each barrier in it. Where system calls are slow (this project's
+// VM: 1.2 us each in a loop, more in a run, 3 per step) skipping them made a 1-thread step at
+// N = 10^3 1.1-1.2 times faster (docs/performance.md, twelfth session). The code that skips the
+// region runs the same body, whose orphaned `omp master` then runs on the one thread: the same
+// bits.
 inline bool opens_team(std::size_t items) {
   return items >= kParallelThreshold && omp_get_max_threads() > 1;
 }

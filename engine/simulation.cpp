@@ -301,10 +301,10 @@ void Simulation::step() {
         ok = ok && std::isfinite(r.x + r.y + r.z + u.x + u.y + u.z);
       };
       const auto me = static_cast<std::size_t>(thread), size = static_cast<std::size_t>(team);
-      // Each thread drifts the particles it finished in the last force pass (PairRanges): it
-      // wrote their forces and velocities, and its next pair pass reads them first, so they stay
-      // in its cache (docs/performance.md: +3-5 % on 2 threads at N = 10^4). Particles are
-      // independent here: any split gives the same bits.
+      // Each thread drifts the particles it finishes in the force pass (PairRanges; those of the
+      // last pass unless the shares moved): it wrote their forces and velocities, and its pair
+      // pass reads them first, so they stay in its cache (docs/performance.md: +3-5 % on 2
+      // threads at N = 10^4). Particles are independent here: any split gives the same bits.
       if (ranges.ranges() > 1 && ranges.particle_end(ranges.ranges() - 1) == n) {
         for (std::size_t r = me; r < ranges.ranges(); r += size)
           for (std::size_t i = ranges.particle_begin(r); i < ranges.particle_end(r); ++i) {

@@ -1,9 +1,11 @@
-// SpinBarrier (engine/spin_barrier.hpp), the step's barrier between the pair pass and the
-// particle pass: no thread leaves before all arrived, and what each wrote before is what the
-// others read after, round after round; and the serial path of a step (a team of one) passes.
+// SpinBarrier (engine/spin_barrier.hpp), the step's barrier between the drift, the pair pass and
+// the particle pass: no thread leaves before all arrived, and what each wrote before is what the
+// others read after, round after round, spinning or asleep; and a team of one passes.
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <chrono>
+#include <thread>
 #include <vector>
 
 #include "engine/spin_barrier.hpp"
@@ -33,8 +35,30 @@ int wrong_reads(int team_size, int rounds) {
 
 TEST(SpinBarrier, EveryThreadSeesWhatEveryOtherWroteBeforeIt) {
   EXPECT_EQ(wrong_reads(2, 5000), 0);
-  // More threads than this machine's cores: a descheduled thread, the yielding path.
+  // More threads than this machine's cores: the waiters sleep after a short spin.
   EXPECT_EQ(wrong_reads(3, 100), 0);
+}
+
+// A partner that arrives late (2 ms, longer than the spinning) finds the other asleep in the
+// kernel and must wake it; its writes are still seen. (A lost wake-up hangs here.)
+TEST(SpinBarrier, ALateThreadWakesTheOneThatWentToSleep) {
+  engine::SpinBarrier barrier;
+  std::vector<long> slot(2, -1);
+  int wrong = 0;
+#pragma omp parallel num_threads(2) reduction(+ : wrong)
+  {
+    const int me = omp_get_thread_num();
+    const int team = omp_get_num_threads();
+    for (int round = 0; round < 5; ++round) {
+      if (me == round % team) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      slot[static_cast<std::size_t>(me)] = 10 * round + me;
+      barrier.wait(team);
+      for (int t = 0; t < team; ++t)
+        if (slot[static_cast<std::size_t>(t)] != 10 * round + t) ++wrong;
+      barrier.wait(team);
+    }
+  }
+  EXPECT_EQ(wrong, 0);
 }
 
 TEST(SpinBarrier, ATeamOfOnePassesAndACopyStartsAtRest) {

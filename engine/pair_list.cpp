@@ -123,9 +123,10 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
 #pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
   for (std::size_t c = 0; c < chunks; ++c) {
     const std::uint32_t* next = found[c].data();
+    const std::size_t lo = n * c / chunks, hi = n * (c + 1) / chunks;
     std::size_t near_at = 0, far_at = 0;
-    for (std::size_t i = n * c / chunks; i < n * (c + 1) / chunks; ++i) {
-      if (i == n * c / chunks || i % kBlockParticles == 0) {  // where i's block puts its pairs
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (i == lo || i % kBlockParticles == 0) {  // where i's block puts its pairs
         const std::size_t b = i / kBlockParticles;
         near_at = segment_start_[2 * b];
         far_at = segment_start_[2 * b + 1];

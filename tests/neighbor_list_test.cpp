@@ -27,16 +27,21 @@ std::set<std::pair<std::int64_t, std::int64_t>> brute_force_pairs(const engine::
   return s;
 }
 
-TEST(NeighborList, MatchesBruteForceAtAnyOffsetWithOneAndTwoThreads) {
-  const double L = 16.0;
-  std::mt19937_64 rng(42);
+// n spheres at random in a box of side L, every second one large (a = 1.4, the others 1).
+engine::ParticleStore random_bidisperse_store(std::size_t n, double L, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0, L);
-  std::vector<testing_support::Sphere> s(400);
+  std::vector<testing_support::Sphere> s(n);
   for (std::size_t k = 0; k < s.size(); ++k) {
     s[k].position = {u(rng), u(rng), u(rng)};
     s[k].radius = (k % 2) ? 1.4 : 1.0;
   }
-  const auto store = testing_support::make_store(s, 1.0);
+  return testing_support::make_store(s, 1.0);
+}
+
+TEST(NeighborList, MatchesBruteForceAtAnyOffsetWithOneAndTwoThreads) {
+  const double L = 16.0;
+  const auto store = random_bidisperse_store(400, L, 42);
   const engine::PairCutoff cutoff{0.5, 0.2};
   for (double strain : {0.0, 0.13, 0.5, 0.77}) {
     engine::LeesEdwardsBox box(L, 1e-3);
@@ -62,14 +67,7 @@ TEST(NeighborList, MatchesBruteForceAtAnyOffsetWithOneAndTwoThreads) {
 // pair, whatever the chunks: the run's bits depend on its order.
 TEST(NeighborList, SameListInTheSameOrderWithOneTwoOrThreeThreads) {
   const double L = 19.0;
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(0, L);
-  std::vector<testing_support::Sphere> s(1000);
-  for (std::size_t k = 0; k < s.size(); ++k) {
-    s[k].position = {u(rng), u(rng), u(rng)};
-    s[k].radius = (k % 3) ? 1.0 : 1.4;
-  }
-  const auto store = testing_support::make_store(s, 1.0);
+  const auto store = random_bidisperse_store(1000, L, 11);
   engine::LeesEdwardsBox box(L, 1e-3);
   box.set_strain(0.3);
   const engine::PairCutoff cutoff{0.5, 0.2};

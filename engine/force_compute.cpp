@@ -224,7 +224,8 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
       bool lub_on[kPairBatch];
       // Pairs kb .. kb + m (m <= kPairBatch), in three stages.
       auto batch = [&](std::size_t kb, std::size_t m) __attribute__((always_inline)) {
-        // 0. ask for the partners of a batch further on
+        // 0. ask for the partners of a batch further on (and, in stage 1, for those of this
+        // batch that stage 3 reads, again)
         if (prefetch_partners) {
           const std::size_t ahead_end = std::min(kb + kPrefetchAhead + m, k_end);
           for (std::size_t k = kb + kPrefetchAhead; k < ahead_end; ++k)
@@ -233,6 +234,7 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
         // 1. images and squared distances
         for (std::size_t q = 0; q < m; ++q) {
           const std::uint32_t i = first[kb + q], j = second[kb + q];
+          if (prefetch_partners) prefetch_partner_motion(j, velocity, omega, sums_out);
           cls[q] = 2 * (type[i] & 1) + (type[j] & 1);
           const PairImage img = box.minimum_image(position[i], position[j]);
           // Component by component: copying the whole Vec3 from the stack right after its parts

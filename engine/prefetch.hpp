@@ -50,6 +50,22 @@ inline void prefetch_partner(const std::uint32_t* second, std::size_t k, const V
   }
 }
 
+// The lines of partner j that the force stage of the pair's own batch reads (velocity, spin)
+// and adds to (its sum), asked for again at the batch's first stage, so that the batch's
+// square roots, divisions and logarithms overlap the wait. With prefetch_partner alone, 64
+// pairs ahead, the force stage still waited on those loads at N >= 10^5 (docs/performance.md,
+// thirteenth session: 6 % of a 1-thread step at 10^5; asked for again, 1.1 of the speed).
+inline void prefetch_partner_motion(std::uint32_t j, const Vec3* velocity, const Vec3* omega,
+                                    const PairSum* sums) {
+  __builtin_prefetch(&velocity[j]);
+  __builtin_prefetch(&omega[j]);
+  if (sums) {
+    const char* sum = reinterpret_cast<const char*>(&sums[j]);
+    __builtin_prefetch(sum, 1);
+    __builtin_prefetch(sum + sizeof(PairSum) - 1, 1);
+  }
+}
+
 // Asks for the cache line at p in order to write it: taken from another core's cache early,
 // so that the store that follows does not wait for it (x86 PREFETCHW, a hint that changes
 // nothing on processors without it; elsewhere a prefetch for writing).

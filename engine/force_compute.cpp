@@ -72,10 +72,12 @@ ContactForce ForceCompute::contact_forces(const ParticleStore& p, const PairList
 // Pairs per batch of the pair loop: enough independent square roots, divisions and logarithms
 // to hide their latency, few enough for the batch's scratch arrays to stay in registers and L1.
 constexpr std::size_t kPairBatch = 16;
-// How many pairs ahead the pair loops ask for the second particle's gathered fields, and
-// whether they do: once those fields of all particles overflow L2 (docs/performance.md: at
-// N = 10^5 the pair pass then takes 0.70-0.74 of its time contact only, 0.90-0.96 with
-// lubrication; at N <= 10^4 the prefetches only cost instructions, 2-6 %).
+// How many pairs ahead the contact-only loop and the far segments of the lubrication loop ask
+// for the second particle's gathered fields (the batches of near pairs ask for theirs at their
+// first stage: prefetch_partner_motion), and whether the pair loops prefetch: once those fields
+// of all particles overflow L2 (docs/performance.md: at N = 10^5 the pair pass then takes
+// 0.70-0.74 of its time contact only; with lubrication the whole step 0.87-0.91, thirteenth
+// session; at N <= 10^4 the prefetches only cost instructions, 2-6 %).
 constexpr std::size_t kPrefetchAhead = 64;
 // How many particles ahead the per-particle pass asks for the pair records, and whether it
 // does: once the records are well beyond L2 (measured here: 16 L2s, between N = 3 x 10^4,
@@ -224,14 +226,8 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
       bool lub_on[kPairBatch];
       // Pairs kb .. kb + m (m <= kPairBatch), in three stages.
       auto batch = [&](std::size_t kb, std::size_t m) __attribute__((always_inline)) {
-        // 0. ask for the partners of a batch further on (and, in stage 1, for those of this
-        // batch that stage 3 reads, again)
-        if (prefetch_partners) {
-          const std::size_t ahead_end = std::min(kb + kPrefetchAhead + m, k_end);
-          for (std::size_t k = kb + kPrefetchAhead; k < ahead_end; ++k)
-            prefetch_partner(second, k, position, velocity, omega, type, sums_out);
-        }
-        // 1. images and squared distances
+        // 1. images and squared distances; and the partners' lines that stage 3 reads are
+        // asked for, which stages 1 and 2 then hide
         for (std::size_t q = 0; q < m; ++q) {
           const std::uint32_t i = first[kb + q], j = second[kb + q];
           if (prefetch_partners) prefetch_partner_motion(j, velocity, omega, sums_out);

@@ -2,6 +2,12 @@
 // fast"). Hints only: they change when data arrives, never what is computed, so results are
 // the same bits with or without them. Below the sizes where they pay (data in L2 or a warm L3)
 // they only cost instructions, so the force pass asks for them by size (force_compute.cpp).
+//
+// Every prefetch goes through prefetch_line / prefetch_for_write, an `asm volatile` on x86. GCC
+// treats __builtin_prefetch as free of side effects, so a helper made only of them can be
+// judged `const` and a call to it that was not inlined early deleted as dead code: for many
+// sessions the batched pair loop's prefetches were not in the binary at all (thirteenth
+// session). tests/prefetch_emitted_test.sh checks the object code.
 #pragma once
 
 #include <unistd.h>
@@ -31,45 +37,19 @@ inline std::size_t l2_cache_bytes() {
   return bytes;
 }
 
-// The pair loop's gathers of the second particle j of pair k: position, velocity, spin, type,
-// and (when not null) both lines of its pair-force sum, which the loop adds to. Its partners
-// come from the neighbouring cells, far apart in memory once the state is larger than L2, and
-// the hardware prefetcher does not follow them.
-inline void prefetch_partner(const std::uint32_t* second, std::size_t k, const Vec3* position,
-                             const Vec3* velocity, const Vec3* omega, const std::int32_t* type,
-                             const PairSum* sums) {
-  const std::uint32_t j = second[k];
-  __builtin_prefetch(&position[j]);
-  __builtin_prefetch(&velocity[j]);
-  __builtin_prefetch(&omega[j]);
-  __builtin_prefetch(&type[j]);
-  if (sums) {
-    const char* sum = reinterpret_cast<const char*>(&sums[j]);
-    __builtin_prefetch(sum, 1);
-    __builtin_prefetch(sum + sizeof(PairSum) - 1, 1);
-  }
-}
-
-// The lines of partner j that the force stage of the pair's own batch reads (velocity, spin)
-// and adds to (its sum), asked for again at the batch's first stage, so that the batch's
-// square roots, divisions and logarithms overlap the wait. With prefetch_partner alone, 64
-// pairs ahead, the force stage still waited on those loads at N >= 10^5 (docs/performance.md,
-// thirteenth session: 6 % of a 1-thread step at 10^5; asked for again, 1.1 of the speed).
-inline void prefetch_partner_motion(std::uint32_t j, const Vec3* velocity, const Vec3* omega,
-                                    const PairSum* sums) {
-  __builtin_prefetch(&velocity[j]);
-  __builtin_prefetch(&omega[j]);
-  if (sums) {
-    const char* sum = reinterpret_cast<const char*>(&sums[j]);
-    __builtin_prefetch(sum, 1);
-    __builtin_prefetch(sum + sizeof(PairSum) - 1, 1);
-  }
+// Asks for the cache line at p, to read it, into every level of the cache.
+__attribute__((always_inline)) inline void prefetch_line(const void* p) {
+#if defined(__x86_64__)
+  asm volatile("prefetcht0 %0" ::"m"(*static_cast<const char*>(p)));
+#else
+  __builtin_prefetch(p);
+#endif
 }
 
 // Asks for the cache line at p in order to write it: taken from another core's cache early,
 // so that the store that follows does not wait for it (x86 PREFETCHW, a hint that changes
 // nothing on processors without it; elsewhere a prefetch for writing).
-inline void prefetch_for_write(const void* p) {
+__attribute__((always_inline)) inline void prefetch_for_write(const void* p) {
 #if defined(__x86_64__)
   asm volatile("prefetchw %0" ::"m"(*static_cast<const char*>(p)));
 #else
@@ -77,15 +57,57 @@ inline void prefetch_for_write(const void* p) {
 #endif
 }
 
+// The pair loop's gathers of the second particle j of pair k: position, velocity, spin, type,
+// and (when not null) both lines of its pair-force sum, which the loop adds to (read
+// prefetches: x86-64-v2 has no PREFETCHW, and asking for one measured no different). Its partners
+// come from the neighbouring cells, far apart in memory once the state is larger than L2, and
+// the hardware prefetcher does not follow them.
+__attribute__((always_inline)) inline void prefetch_partner(const std::uint32_t* second,
+                                                            std::size_t k, const Vec3* position,
+                                                            const Vec3* velocity, const Vec3* omega,
+                                                            const std::int32_t* type,
+                                                            const PairSum* sums) {
+  const std::uint32_t j = second[k];
+  prefetch_line(&position[j]);
+  prefetch_line(&velocity[j]);
+  prefetch_line(&omega[j]);
+  prefetch_line(&type[j]);
+  if (sums) {
+    const char* sum = reinterpret_cast<const char*>(&sums[j]);
+    prefetch_line(sum);
+    prefetch_line(sum + sizeof(PairSum) - 1);
+  }
+}
+
+// The lines of partner j that the force stage of the pair's own batch reads (velocity, spin)
+// and adds to (its sum), asked for at the batch's first stage, so that the batch's square
+// roots, divisions and logarithms overlap the wait (docs/performance.md, thirteenth session:
+// 1.1 of the 1-thread speed at N = 10^5; prefetch_partner's lines 64 pairs ahead as well
+// were no faster).
+__attribute__((always_inline)) inline void prefetch_partner_motion(std::uint32_t j,
+                                                                   const Vec3* velocity,
+                                                                   const Vec3* omega,
+                                                                   const PairSum* sums) {
+  prefetch_line(&velocity[j]);
+  prefetch_line(&omega[j]);
+  if (sums) {
+    const char* sum = reinterpret_cast<const char*>(&sums[j]);
+    prefetch_line(sum);
+    prefetch_line(sum + sizeof(PairSum) - 1);
+  }
+}
+
 // The per-particle pass's reads of the pair records in incidence entries [from, to): both cache
 // lines of each 48-byte record (two of three records straddle a line). The records of the pairs
 // where i is second were written one x-layer of cells earlier, megabytes back at N >= 10^5.
-inline void prefetch_pair_records(std::uint32_t from, std::uint32_t to,
-                                  const std::uint32_t* incident, const PairSum* sum) {
+__attribute__((always_inline)) inline void prefetch_pair_records(std::uint32_t from,
+                                                                 std::uint32_t to,
+                                                                 const std::uint32_t* incident,
+                                                                 const PairSum* sum) {
   for (std::uint32_t e = from; e < to; ++e) {
     const char* record = reinterpret_cast<const char*>(&sum[incident[e] >> 1]);
-    __builtin_prefetch(record);
-    __builtin_prefetch(record + sizeof(PairSum) - 1);
+    prefetch_line(record);
+    prefetch_line(record + sizeof(PairSum) - 1);
   }
 }
 

@@ -7,3 +7,11 @@ target_compile_definitions(densa_tests PRIVATE DENSA_SOURCE_DIR="${PROJECT_SOURC
   DENSA_BINARY="$<TARGET_FILE:densa>")
 add_dependencies(densa_tests densa)
 gtest_discover_tests(densa_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The force pass's software prefetches are in the object code (engine/prefetch.hpp).
+find_program(DENSA_OBJDUMP objdump)
+if(DENSA_OBJDUMP AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_test(NAME PrefetchEmitted.PairLoopsParticlePassAndDrift
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/prefetch_emitted_test.sh ${DENSA_OBJDUMP}
+                   $<TARGET_FILE:densa_engine>)
+endif()

@@ -1,0 +1,41 @@
+#!/bin/sh
+# The force pass's software prefetches are in the object code. GCC treats __builtin_prefetch as
+# free of side effects and may delete a call to a helper made only of them (engine/prefetch.hpp);
+# for many sessions the batched pair loop's prefetches were not in the binary, and no test saw it.
+# usage: prefetch_emitted_test.sh OBJDUMP FILE   (FILE: the engine library or the densa binary)
+set -eu
+objdump=$1
+file=$2
+listing=$("$objdump" -d --no-show-raw-insn -C "$file")
+
+# Prefetch instructions in the functions whose header contains $1 (lambdas inside them count).
+count() {
+  printf '%s\n' "$listing" | awk -v fn="$1" '
+    /^[0-9a-f]+ <.*>:$/ { inside = index($0, fn) > 0 }
+    inside && /prefetch(t0|t1|t2|nta|w)[[:space:]]/ { n++ }
+    END { print n + 0 }'
+}
+
+status=0
+# expect FUNCTION MINIMUM WHAT
+expect() {
+  n=$(count "$1")
+  if [ "$n" -lt "$2" ]; then
+    echo "FAIL: $1 has $n prefetch instructions, expected at least $2 ($3)"
+    status=1
+  else
+    echo "ok: $1 has $n prefetch instructions ($3)"
+  fi
+}
+# lubrication: far segments 64 pairs ahead (position, velocity, spin, type, both sum lines) and
+# each batch's velocity, spin and sum lines at its first stage
+expect 'ForceCompute::pair_pass<true, false>(' 10 'far segments and batches'
+# the same on a detail step, without the sums
+expect 'ForceCompute::pair_pass<true, true>(' 6 'far segments and batches, detail'
+# contact only, one pair at a time
+expect 'ForceCompute::pair_pass<false, false>(' 6 'contact-only loop'
+# the particle pass's pair records (observed steps, and the cut particles' remote records)
+expect 'ForceCompute::evaluate(' 4 'pair records'
+# the drift's positions for writing
+expect 'Simulation::step()::Drift::run(' 1 'drift'
+exit $status

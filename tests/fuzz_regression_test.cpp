@@ -67,6 +67,24 @@ TEST(FuzzRegression, AbsurdForcesRatesAndRunLengthsAreInputErrors) {
   }
 }
 
+// The twelfth session's checkpoint fuzzer find (a clock 1.25e19 persistence times from the
+// activity's start: UB in the tumble index's float-to-int64 cast) can be asked for by a config
+// too: a persistence time so short that the run spans more than 2^52 of them.
+TEST(FuzzRegression, APersistenceTooShortForTheRunIsAnInputError) {
+  engine::Parameters q =
+      io::parse_config("", "t", {"active.fraction=0.3", "active.persistence=1e-20"});
+  try {
+    engine::Simulation::validate(q);
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("active.persistence"), std::string::npos) << e.what();
+  }
+  q.active.fraction = 0.0;  // no active particles: no tumbles to count
+  EXPECT_NO_THROW(engine::Simulation::validate(q));
+  q = io::parse_config("", "t", {"active.fraction=0.3", "active.persistence=1e-9"});
+  EXPECT_NO_THROW(engine::Simulation::validate(q));  // the default run: ~1e10 persistence times
+}
+
 // --- checkpoint (fuzz/checkpoint_fuzzer.cpp) ---------------------------------------------------
 
 std::string slurp(const fs::path& f) {

@@ -76,8 +76,9 @@ constexpr std::size_t kPairBatch = 16;
 // for the second particle's gathered fields (the batches of near pairs ask for theirs at their
 // first stage: prefetch_partner_motion), and whether the pair loops prefetch: once those fields
 // of all particles overflow L2 (docs/performance.md: at N = 10^5 the pair pass then takes
-// 0.70-0.74 of its time contact only; with lubrication the whole step 0.87-0.91, thirteenth
-// session; at N <= 10^4 the prefetches only cost instructions, 2-6 %).
+// 0.70-0.74 of its time contact only; with lubrication the batches' prefetch makes the step
+// 1.08-1.15 times as fast at 10^5 and 10^6, thirteenth session; at N <= 10^4 the prefetches
+// only cost instructions, 2-6 %).
 constexpr std::size_t kPrefetchAhead = 64;
 // How many particles ahead the per-particle pass asks for the pair records, and whether it
 // does: once the records are well beyond L2 (measured here: 16 L2s, between N = 3 x 10^4,

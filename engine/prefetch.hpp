@@ -59,7 +59,8 @@ __attribute__((always_inline)) inline void prefetch_for_write(const void* p) {
 
 // The pair loop's gathers of the second particle j of pair k: position, velocity, spin, type,
 // and (when not null) both lines of its pair-force sum, which the loop adds to (read
-// prefetches: x86-64-v2 has no PREFETCHW, and asking for one measured no different). Its partners
+// prefetches: x86-64-v2 code has no PREFETCHW, and one in the far segments' loop measured no
+// different). Its partners
 // come from the neighbouring cells, far apart in memory once the state is larger than L2, and
 // the hardware prefetcher does not follow them.
 __attribute__((always_inline)) inline void prefetch_partner(const std::uint32_t* second,

@@ -57,34 +57,12 @@ __attribute__((always_inline)) inline void prefetch_for_write(const void* p) {
 #endif
 }
 
-// The pair loop's gathers of the second particle j of pair k: position, velocity, spin, type,
-// and (when not null) both lines of its pair-force sum, which the loop adds to (read
-// prefetches: x86-64-v2 code has no PREFETCHW, and one in the far segments' loop measured no
-// different). Its partners
-// come from the neighbouring cells, far apart in memory once the state is larger than L2, and
-// the hardware prefetcher does not follow them.
-__attribute__((always_inline)) inline void prefetch_partner(const std::uint32_t* second,
-                                                            std::size_t k, const Vec3* position,
-                                                            const Vec3* velocity, const Vec3* omega,
-                                                            const std::int32_t* type,
-                                                            const PairSum* sums) {
-  const std::uint32_t j = second[k];
-  prefetch_line(&position[j]);
-  prefetch_line(&velocity[j]);
-  prefetch_line(&omega[j]);
-  prefetch_line(&type[j]);
-  if (sums) {
-    const char* sum = reinterpret_cast<const char*>(&sums[j]);
-    prefetch_line(sum);
-    prefetch_line(sum + sizeof(PairSum) - 1);
-  }
-}
-
 // The lines of partner j that the force stage of the pair's own batch reads (velocity, spin)
-// and adds to (its sum), asked for at the batch's first stage, so that the batch's square
-// roots, divisions and logarithms overlap the wait (docs/performance.md, thirteenth session:
-// 1.1 of the 1-thread speed at N = 10^5; prefetch_partner's lines 64 pairs ahead as well
-// were no faster).
+// and adds to (its sum, when not null: both lines), asked for at the batch's first stage, so
+// that the batch's square roots, divisions and logarithms overlap the wait (docs/
+// performance.md, thirteenth session: 1.1 of the 1-thread speed at N = 10^5; prefetch_partner's
+// lines 64 pairs ahead as well were no faster). Read prefetches: x86-64-v2 code has no
+// PREFETCHW, and one in the far segments' loop measured no different.
 __attribute__((always_inline)) inline void prefetch_partner_motion(std::uint32_t j,
                                                                    const Vec3* velocity,
                                                                    const Vec3* omega,
@@ -96,6 +74,20 @@ __attribute__((always_inline)) inline void prefetch_partner_motion(std::uint32_t
     prefetch_line(sum);
     prefetch_line(sum + sizeof(PairSum) - 1);
   }
+}
+
+// The pair loop's gathers of the second particle j of pair k: position and type, and the lines
+// above. Its partners come from the neighbouring cells, far apart in memory once the state is
+// larger than L2, and the hardware prefetcher does not follow them.
+__attribute__((always_inline)) inline void prefetch_partner(const std::uint32_t* second,
+                                                            std::size_t k, const Vec3* position,
+                                                            const Vec3* velocity, const Vec3* omega,
+                                                            const std::int32_t* type,
+                                                            const PairSum* sums) {
+  const std::uint32_t j = second[k];
+  prefetch_line(&position[j]);
+  prefetch_line(&type[j]);
+  prefetch_partner_motion(j, velocity, omega, sums);
 }
 
 // The per-particle pass's reads of the pair records in incidence entries [from, to): both cache

@@ -33,6 +33,9 @@ class Activity {
 
   // (t - t_on)/tau_p: the same for every particle, so the force loop computes it once a step.
   double runs_since_start(double time) const { return (time - start_time_) / persistence_; }
+  // Whether the tumble index at `time` fits its int64: |t - t_on| < 2^52 tau_p (a clock, or a
+  // run, that many persistence times long is refused: Simulation::validate, read_checkpoint).
+  bool counts_tumbles_at(double time) const { return std::abs(runs_since_start(time)) < 0x1p52; }
   // The same direction at runs = runs_since_start(t), remembered in the particle's clock until
   // its next tumble (the force loop asks every step; the direction changes every tau_p).
   // Bitwise identical to direction(id, t).

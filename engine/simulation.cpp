@@ -96,18 +96,19 @@ void Simulation::validate(const Parameters& p) {
   if (!(steps <= 1e12))
     throw InputError(
         fmt::format("shear.strain = {} takes {:.3g} steps (at most 1e12)", p.shear.strain, steps));
-  // The run-and-tumble index floor((t - t_start) / tau_p + phase) is an int64 (engine/
-  // activity.hpp): the run may not span 2^52 persistence times (io/checkpoint.cpp checks a
-  // restored clock the same way).
+  // The run-and-tumble index floor((t - t_on) / tau_p + phase) is an int64 (engine/
+  // activity.hpp): the run, from t = 0 to its end, may not lie 2^52 persistence times from the
+  // activity's start (io/checkpoint.cpp checks a restored clock the same way).
   if (p.active.fraction > 0.0) {
-    const double start =
-        p.shear.rate > 0.0 ? p.active.start_strain / p.shear.rate : p.active.start_strain;
-    const double span = std::max(steps * dt, start) / p.active.persistence;
-    if (!(span < 0x1p52))
+    const Activity activity(p.active, 0, p.shear.rate);
+    const double end = steps * dt;
+    if (!activity.counts_tumbles_at(0.0) || !activity.counts_tumbles_at(end))
       throw InputError(fmt::format(
           "active.persistence = {} is too short for this run: it spans {:.3g} persistence times "
           "(at most 2^52 = 4.5e15)",
-          p.active.persistence, span));
+          p.active.persistence,
+          std::max(std::abs(activity.runs_since_start(0.0)),
+                   std::abs(activity.runs_since_start(end)))));
   }
 }
 

@@ -348,14 +348,11 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
     r.corrupt("clock or box out of range");
   // The run-and-tumble index floor((time - start) / tau_p + phase) is an int64
   // (engine/activity.hpp): a clock that many persistence times from the activity's start is
-  // not a run's (the fuzzer's 1.25e19 tumbles). The start as engine::Activity takes it.
+  // not a run's (the fuzzer's 1.25e19 tumbles).
   {
-    const engine::ActiveParams& a = out.params.active;
-    const double rate = out.params.shear.rate;
-    const double start = rate > 0.0 ? a.start_strain / rate : a.start_strain;
+    const engine::Activity activity(out.params.active, 0, out.params.shear.rate);
     const double next = (static_cast<double>(step) + 1.0) * dt;  // the next step's clock
-    if (!(std::abs(time - start) / a.persistence < 0x1p52 &&
-          std::abs(next - start) / a.persistence < 0x1p52))
+    if (!activity.counts_tumbles_at(time) || !activity.counts_tumbles_at(next))
       r.corrupt("clock out of range for active.persistence and active.start_strain");
   }
   check_restored_state(r, out.params, p, length, dt);

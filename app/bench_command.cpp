@@ -124,6 +124,7 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
   sim.run_steps(warmup);
   sim.reset_load_balance();
   const engine::KernelTimers before = sim.timers();
+  const engine::TeamWaits waits_before = sim.forces().team_waits();
   const auto builds_before = sim.neighbor_builds();
   const double strain0 = sim.strain();
   const double t0 = omp_get_wtime();
@@ -135,6 +136,7 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
   std::size_t interacting = 0;
   for (auto s : sim.forces().pair_forces().state) interacting += s != engine::kPairApart;
   const double pair_s = now.pair - before.pair;
+  const engine::TeamWaits waits = sim.forces().team_waits().since(waits_before);
   nlohmann::json j = {{"case", name},
                       {"n", p.system.n},
                       {"phi", p.system.phi},
@@ -153,6 +155,7 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
                       {"neighbor_builds", sim.neighbor_builds() - builds_before},
                       {"load_imbalance", sim.forces().pair_load_imbalance()},
                       {"pair_shares", sim.forces().pair_shares()},
+                      {"team_wait_share", waits.share()},
                       {"peak_rss_mib", peak_rss_mib()},
                       {"kernels",
                        {{"neighbor", now.neighbor - before.neighbor},
@@ -248,9 +251,9 @@ int run_bench(const BenchArgs& args) {
   nlohmann::json all = nlohmann::json::array();
   std::cout << fmt::format(
       "{:<14} {:>7} {:>5} {:>3} {:>4} {:>11} {:>13} {:>11} {:>12} {:>9} | {:>6} {:>6} {:>6} "
-      "{:>6}{}\n",
+      "{:>6} {:>6}{}\n",
       "case", "N", "phi", "thr", "pf", "steps/s", "part-steps/s", "cpu-s/strain", "pair-eval/s",
-      "RSS MiB", "neigh%", "pair%", "reduce%", "integ%", summary ? " | round cpu" : "");
+      "RSS MiB", "neigh%", "pair%", "reduce%", "integ%", "wait%", summary ? " | round cpu" : "");
   std::vector<std::unique_ptr<engine::Simulation>> sims(args.cases.size());
   std::vector<BenchEntry> entries;
   auto add_entries = [&](std::size_t ci) {
@@ -298,13 +301,14 @@ int run_bench(const BenchArgs& args) {
         const auto& k = j["kernels"];
         std::cout << fmt::format(
             "{:<14} {:>7} {:>5.3f} {:>3} {:>4} {:>11.4g} {:>13.4g} {:>11.4g} {:>12.4g} {:>9.1f} | "
-            "{:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f}{}\n",
+            "{:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f}{}\n",
             case_label(args.cases[ci]), p.system.n, p.system.phi, e.threads, p.run.prefetch,
             j["steps_per_second"].get<double>(), j["particle_steps_per_second"].get<double>(),
             j["cpu_seconds_per_strain"].get<double>(),
             j["pair_evaluations_per_second"].get<double>(), j["peak_rss_mib"].get<double>(),
             100 * k["neighbor"].get<double>() / s, 100 * k["pair"].get<double>() / s,
             100 * k["reduce"].get<double>() / s, 100 * k["integrate"].get<double>() / s,
+            100 * j["team_wait_share"].get<double>(),
             summary ? fmt::format(" | {:>5} {:>3}", round + 1,
                                   e.cpu >= 0 ? std::to_string(e.cpu) : "all")
                     : "");

@@ -53,6 +53,13 @@ void print_end_summary(std::ostream& log, const io::RunTimings& t, const nlohman
                      t.neighbor_builds);
   log << fmt::format("Load imbalance of the pair pass between threads: {:.1f} %\n",
                      100.0 * t.load_imbalance);
+  const engine::TeamWaits& w = t.team_waits;
+  if (w.team_seconds > 0.0)
+    log << fmt::format(
+        "Threads waiting for one another: {:.1f} % of their time in the force pass (after the "
+        "drift {:.1f} %, after the pair pass {:.1f} %, at its end {:.1f} %)\n",
+        100.0 * w.share(), 100.0 * w.after_opening / w.team_seconds,
+        100.0 * w.after_pairs / w.team_seconds, 100.0 * w.at_end / w.team_seconds);
   if (t.pair_shares.size() > 1)
     log << fmt::format("Pair list split between threads: {:.3f} (rebalanced {} times)\n",
                        fmt::join(t.pair_shares, " / "), t.pair_rebalances);
@@ -152,6 +159,7 @@ int run_loop(RunContext& ctx) {
   print_thermo_header(log);
 
   const engine::KernelTimers timers_before = sim.timers();
+  const engine::TeamWaits waits_before = sim.forces().team_waits();
   const std::int64_t step_before = sim.step_count();
   const std::int64_t builds_before = sim.neighbor_builds();
   const double t_start = omp_get_wtime();
@@ -189,6 +197,7 @@ int run_loop(RunContext& ctx) {
   t.threads = ctx.threads;
   t.neighbor_builds = sim.neighbor_builds() - builds_before;
   t.load_imbalance = sim.forces().pair_load_imbalance();
+  t.team_waits = sim.forces().team_waits().since(waits_before);
   t.pair_shares = sim.forces().pair_shares();
   t.pair_rebalances = sim.forces().pair_rebalances();
   t.prefetch = p.run.prefetch;

@@ -352,12 +352,24 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
   // The pass, run by each thread of the team (or alone, without a region: opens_team).
   auto pass = [&] {
     const auto me = static_cast<std::size_t>(omp_get_thread_num());
+    ThreadResult& mine = thread_result_[me];
+    const bool teamed = omp_get_num_threads() > 1;
+    // Waits are timed in a team only (a thread alone never waits).
+    auto timed_wait = [&](double& waited) {
+      const double from = teamed ? omp_get_wtime() : 0.0;
+      barrier_.wait(omp_get_num_threads());
+      if (teamed) waited = omp_get_wtime() - from;
+    };
+    mine.wait_after_opening = mine.wait_after_pairs = 0.0;
     if (opening) {
       opening->run(omp_get_thread_num(), omp_get_num_threads());
-      barrier_.wait(omp_get_num_threads());
+      timed_wait(mine.wait_after_opening);
 #pragma omp master
       t_opened = omp_get_wtime();
-      if (!opening->proceed(omp_get_num_threads())) return;
+      if (!opening->proceed(omp_get_num_threads())) {
+        if (teamed) mine.done_at = omp_get_wtime();
+        return;
+      }
     }
     // ---- pair pass ------------------------------------------------------------------------
     double thread_max_overlap = 0.0;
@@ -380,8 +392,8 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
     // One range per thread (the whole team): the busy time is that range's.
     if (static_cast<std::size_t>(omp_get_num_threads()) == ranges_.ranges())
       range_seconds_[me] += busy;
-    thread_result_[me].max_overlap = thread_max_overlap;
-    barrier_.wait(omp_get_num_threads());
+    mine.max_overlap = thread_max_overlap;
+    timed_wait(mine.wait_after_pairs);
 #pragma omp master
     t1 = omp_get_wtime();
 
@@ -439,16 +451,28 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
         }
         thread_finite = thread_finite && std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
       }
-    thread_result_[me].finite = thread_finite;
+    mine.finite = thread_finite;
+    if (teamed) mine.done_at = omp_get_wtime();
   };
   if (thread_result_.size() < nthreads) thread_result_.resize(nthreads);
   int team_size = 1;
   if (in_team) {
+    const double region_from = omp_get_wtime();
 #pragma omp parallel
     {
 #pragma omp master
       team_size = omp_get_num_threads();
       pass();
+    }
+    const double region_to = omp_get_wtime();
+    if (team_size > 1) {
+      for (int r = 0; r < team_size; ++r) {
+        const ThreadResult& result = thread_result_[static_cast<std::size_t>(r)];
+        team_waits_.after_opening += result.wait_after_opening;
+        team_waits_.after_pairs += result.wait_after_pairs;
+        team_waits_.at_end += std::max(0.0, region_to - result.done_at);
+      }
+      team_waits_.team_seconds += team_size * (region_to - region_from);
     }
   } else {
     pass();

@@ -14,6 +14,7 @@
 #include <cstdint>
 
 #include "engine/activity.hpp"
+#include "engine/kernel_timers.hpp"
 #include "engine/lees_edwards_box.hpp"
 #include "engine/pair_forces.hpp"
 #include "engine/pair_kernels.hpp"
@@ -96,6 +97,10 @@ class ForceCompute {
   double pair_load_imbalance() const;
   void reset_load_balance() { thread_pair_seconds_.assign(thread_pair_seconds_.size(), 0.0); }
 
+  // What the threads of the force pass's teams spent waiting for one another (TeamWaits), since
+  // the ForceCompute was made.
+  const TeamWaits& team_waits() const { return team_waits_; }
+
   double pair_seconds = 0.0;
   double reduce_seconds = 0.0;
 
@@ -129,7 +134,10 @@ class ForceCompute {
   struct alignas(64) ThreadResult {
     double max_overlap = 0.0;
     bool finite = true;
+    double wait_after_opening = 0.0, wait_after_pairs = 0.0;
+    double done_at = 0.0;  // when the thread's part of the pass ended
   };
+  TeamWaits team_waits_;
   std::vector<ThreadResult> thread_result_;
   int balance_window_ = 0;
 };

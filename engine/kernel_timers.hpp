@@ -12,4 +12,23 @@ struct KernelTimers {
   double total() const { return neighbor + pair + reduce + integrate + output; }
 };
 
+// What the threads of the force pass's team spent waiting for one another, in thread-seconds
+// (summed over the threads): at the barrier after the opening (the drift), at the barrier after
+// the pair pass, and from finishing their particle pass to the end of the parallel region (the
+// join); and team_seconds, the threads' whole time in those regions (team size x wall time).
+// Zero with one thread. Unlike the pair pass's load imbalance, which compares the threads'
+// busy times summed over many steps, these are the losses step by step: a thread that is slower
+// on one step and faster on the next is balanced in the sums, and yet the other waited twice
+// (docs/performance.md, fourteenth session).
+struct TeamWaits {
+  double after_opening = 0.0, after_pairs = 0.0, at_end = 0.0, team_seconds = 0.0;
+  double total() const { return after_opening + after_pairs + at_end; }
+  // The waits as a fraction of the threads' time in the regions (0 when there was no team).
+  double share() const { return team_seconds > 0.0 ? total() / team_seconds : 0.0; }
+  TeamWaits since(const TeamWaits& before) const {
+    return {after_opening - before.after_opening, after_pairs - before.after_pairs,
+            at_end - before.at_end, team_seconds - before.team_seconds};
+  }
+};
+
 }  // namespace densa::engine

@@ -25,6 +25,7 @@ struct RunTimings {
   double load_imbalance = 0.0;       // pair pass: slowest thread / mean - 1
   std::vector<double> pair_shares;   // each thread's share of the pair list at the end
   std::int64_t pair_rebalances = 0;  // how often those shares were moved (PairRanges)
+  engine::TeamWaits team_waits;      // the threads' waits for one another in the force pass
   std::string prefetch = "auto";     // run.prefetch, and what it did at the last step:
   bool prefetch_partners = false, prefetch_records = false;
   engine::KernelTimers kernels;

@@ -112,6 +112,17 @@ TEST(Cli, ShortRunWritesThermoSummaryAndCheckpoint) {
   ASSERT_EQ(shares.size(), 2u);
   EXPECT_NEAR(shares[0] + shares[1], 1.0, 1e-12);
   EXPECT_TRUE(summary.at("timings").at("pair_rebalances").is_number_integer());
+  // And what the two threads spent waiting for each other (engine::TeamWaits).
+  EXPECT_NE(r.output.find("Threads waiting for one another: "), std::string::npos) << r.output;
+  const auto& waits = summary.at("timings").at("team_waits");
+  EXPECT_GT(waits.at("team_seconds").get<double>(), 0.0);
+  const double share = waits.at("share").get<double>();
+  EXPECT_GE(share, 0.0);
+  EXPECT_LT(share, 1.0);
+  EXPECT_NEAR(share * waits.at("team_seconds").get<double>(),
+              waits.at("after_opening").get<double>() + waits.at("after_pairs").get<double>() +
+                  waits.at("at_end").get<double>(),
+              1e-9);
 }
 
 // `densa bench` on a checkpoint: the run's own state, no packing; its physics cannot be changed.

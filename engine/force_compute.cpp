@@ -88,9 +88,16 @@ constexpr std::size_t kRecordPrefetchAhead = 4;
 // The pair pass offers its threads' busy times to PairRanges::rebalance over windows of this
 // many evaluations.
 constexpr int kBalanceWindow = 20;
-// How many particles ahead the per-particle pass asks for the records another thread wrote
-// (2 threads, measured per trial: +2-5 % at N = 10^3 and 10^4, neutral at 10^5 and 10^6).
-constexpr std::size_t kRemoteRecordsAhead = 8;
+// How many particles ahead the per-particle pass asks for the records another thread wrote: a
+// line from the other core takes 250-270 ns here, some 20 particles of the pass (fourteenth
+// session, 2 threads, in one process: 24 ahead instead of the ninth session's 8 took the pass's
+// time to 0.95 at N = 10^4).
+constexpr std::size_t kRemoteRecordsAhead = 24;
+// How many particles ahead the per-particle pass of a team asks for the lines it writes that the
+// other thread had: the velocities and spins its pair pass read as partners, and the sums its
+// pair pass added to (docs/performance.md, fourteenth session: with the records 24 ahead, the
+// pass's time 0.66 at N = 10^3 and 0.75 at 10^4 on 2 threads, the step 1.04 at both).
+constexpr std::size_t kSharedLinesAhead = 16;
 
 namespace {
 
@@ -422,6 +429,12 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
           const std::size_t ahead = i + kRemoteRecordsAhead;
           if (particle_cut && ahead < n && (particle_cut[ahead] & kRecordsElsewhere))
             prefetch_pair_records(records_start[ahead], start[ahead + 1], incident.data(), sum);
+          // The closing kick's stores and the sum's clearing wait for the lines the other thread
+          // holds (the particles near the seams of the pair list), unless they are asked for
+          // first, for writing.
+          if (particle_cut && i + kSharedLinesAhead < n)
+            prefetch_shared_lines(i + kSharedLinesAhead, p.velocity.data(), p.omega.data(),
+                                  particle_sum);
         }
         // Then the records, in pair order: the same sum.
         for (std::uint32_t e = records_from; e < start[i + 1]; ++e) {

@@ -90,6 +90,20 @@ __attribute__((always_inline)) inline void prefetch_partner(const std::uint32_t*
   prefetch_partner_motion(j, velocity, omega, sums);
 }
 
+// The lines of particle i that the per-particle pass of a team writes and the other thread may
+// hold: its velocity and spin (read there as a partner in the pair pass) and both lines of its
+// sum (added to there when i's first pairs are that thread's), asked for in order to write.
+__attribute__((always_inline)) inline void prefetch_shared_lines(std::size_t i,
+                                                                 const Vec3* velocity,
+                                                                 const Vec3* omega,
+                                                                 const PairSum* sums) {
+  prefetch_for_write(&velocity[i]);
+  prefetch_for_write(&omega[i]);
+  const char* sum = reinterpret_cast<const char*>(&sums[i]);
+  prefetch_for_write(sum);
+  prefetch_for_write(sum + sizeof(PairSum) - 1);
+}
+
 // The per-particle pass's reads of the pair records in incidence entries [from, to): both cache
 // lines of each 48-byte record (two of three records straddle a line). The records of the pairs
 // where i is second were written one x-layer of cells earlier, megabytes back at N >= 10^5.

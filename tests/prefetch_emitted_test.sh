@@ -34,8 +34,9 @@ expect 'ForceCompute::pair_pass<true, false>(' 10 'far segments and batches'
 expect 'ForceCompute::pair_pass<true, true>(' 6 'far segments and batches, detail'
 # contact only, one pair at a time
 expect 'ForceCompute::pair_pass<false, false>(' 6 'contact-only loop'
-# the particle pass's pair records (observed steps, and the cut particles' remote records)
-expect 'ForceCompute::evaluate(' 4 'pair records'
+# the particle pass's pair records (observed steps, and the cut particles' remote records), and
+# in a team the velocity, spin and both sum lines for writing (prefetch_shared_lines)
+expect 'ForceCompute::evaluate(' 8 'pair records and shared lines'
 # the drift's positions for writing
 expect 'Simulation::step()::Drift::run(' 1 'drift'
 exit $status

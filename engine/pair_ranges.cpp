@@ -56,7 +56,17 @@ void PairRanges::update(const PairList& pairs, std::size_t n_particles, std::siz
   if (pairs.revision() == revision_ && ranges == ranges_ && n_particles == n_ &&
       pairs.size() == npairs_ && !shares_changed_)
     return;
-  if (share_.size() != ranges) share_.assign(ranges, 1.0 / static_cast<double>(ranges));
+  if (share_.size() != ranges) {
+    if (!share_.empty()) {
+      if (earlier_share_.size() <= share_.size()) earlier_share_.resize(share_.size() + 1);
+      earlier_share_[share_.size()] = share_;
+    }
+    if (ranges < earlier_share_.size() && earlier_share_[ranges].size() == ranges) {
+      share_ = earlier_share_[ranges];
+    } else {
+      share_.assign(ranges, 1.0 / static_cast<double>(ranges));
+    }
+  }
   // Until the end, nothing says this split is current (an allocation that throws leaves it
   // to be recomputed at the next call).
   revision_ = ~std::uint64_t{0};

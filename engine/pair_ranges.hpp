@@ -36,7 +36,9 @@ class PairRanges {
  public:
   // Splits `pairs` into `ranges` ranges (at least 1) by the current shares and finds the cut
   // particles; a no-op when neither the list (its revision), the count nor the shares changed.
-  // A new count starts from equal shares.
+  // A count never used before starts from equal shares; one used before, from the shares it had
+  // when the count last changed (a run that alternates thread counts, as `densa bench` does,
+  // does not start over every time: at N = 10^6 an entry is shorter than the rebalancing).
   void update(const PairList& pairs, std::size_t n_particles, std::size_t ranges);
 
   // When the slowest range's `busy_seconds` (one per range) was more than 3 % above the mean,
@@ -76,6 +78,7 @@ class PairRanges {
   bool shares_changed_ = false;
   std::int64_t rebalances_ = 0;
   std::vector<double> share_;
+  std::vector<std::vector<double>> earlier_share_;  // [count]: the shares that count last had
   std::vector<std::size_t> bounds_{0, 0}, particle_bounds_{0, 0};
   std::vector<std::uint8_t> pair_cut_, particle_cut_;
   std::vector<std::uint32_t> record_from_;

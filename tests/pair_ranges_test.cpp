@@ -144,6 +144,29 @@ TEST(PairRanges, RebalanceMovesTheSharesTowardsTheSpeeds) {
   EXPECT_GT(pr.end(0), 0u);
 }
 
+// A thread count used before comes back with the shares it had (densa bench alternates 1 and 2
+// threads on one run); a count never used starts from equal shares.
+TEST(PairRanges, ACountUsedBeforeKeepsItsShares) {
+  engine::ParticleStore store;
+  const engine::PairList list = random_list(600, 18.0, 7, store);
+  engine::PairRanges pr;
+  pr.update(list, store.size(), 2);
+  pr.set_shares({0.7, 0.3});
+  pr.update(list, store.size(), 2);
+  const std::size_t end0 = pr.end(0);
+  EXPECT_NEAR(static_cast<double>(end0), 0.7 * static_cast<double>(list.size()), 1.0);
+  pr.update(list, store.size(), 1);
+  ASSERT_EQ(pr.shares().size(), 1u);
+  EXPECT_EQ(pr.end(0), list.size());
+  pr.update(list, store.size(), 3);
+  ASSERT_EQ(pr.shares().size(), 3u);
+  for (double s : pr.shares()) EXPECT_DOUBLE_EQ(s, 1.0 / 3.0);
+  pr.update(list, store.size(), 2);
+  ASSERT_EQ(pr.shares().size(), 2u);
+  EXPECT_DOUBLE_EQ(pr.shares()[0], 0.7);
+  EXPECT_EQ(pr.end(0), end0);
+}
+
 // What PairRanges derives is recomputed when the list changes, not only when its size does.
 TEST(PairRanges, FollowsARebuiltList) {
   engine::ParticleStore store;

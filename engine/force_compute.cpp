@@ -96,7 +96,7 @@ constexpr std::size_t kRemoteRecordsAhead = 24;
 // How many particles ahead the per-particle pass of a team asks for the lines it writes that the
 // other thread had: the velocities and spins its pair pass read as partners, and the sums its
 // pair pass added to (docs/performance.md, fourteenth session: with the records 24 ahead, the
-// pass's time 0.66 at N = 10^3 and 0.75 at 10^4 on 2 threads, the step 1.04 at both).
+// pass's time 0.69 at N = 10^3 and 0.73 at 10^4 on 2 threads, the step 1.04 and 1.05).
 constexpr std::size_t kSharedLinesAhead = 16;
 
 namespace {

@@ -122,6 +122,7 @@ class ForceCompute {
   bool evaluate(Opening* opening, ForceStats& stats, ParticleStore& particles, PairList& pairs,
                 const LeesEdwardsBox& box, const Activity& activity, double time, double dt,
                 double half_kick, bool detail);
+  // engine/pair_pass.cpp
   template <bool kLubrication, bool kDetail>
   void pair_pass(ParticleStore& particles, PairList& pairs, const LeesEdwardsBox& box, double dt,
                  double& max_overlap);

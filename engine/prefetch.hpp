@@ -57,6 +57,18 @@ __attribute__((always_inline)) inline void prefetch_for_write(const void* p) {
 #endif
 }
 
+// Both cache lines of a 48-byte PairSum (two of three straddle a line), to read or to write.
+__attribute__((always_inline)) inline void prefetch_sum(const PairSum* sum) {
+  const char* at = reinterpret_cast<const char*>(sum);
+  prefetch_line(at);
+  prefetch_line(at + sizeof(PairSum) - 1);
+}
+__attribute__((always_inline)) inline void prefetch_sum_for_write(const PairSum* sum) {
+  const char* at = reinterpret_cast<const char*>(sum);
+  prefetch_for_write(at);
+  prefetch_for_write(at + sizeof(PairSum) - 1);
+}
+
 // The lines of partner j that the force stage of the pair's own batch reads (velocity, spin)
 // and adds to (its sum, when not null: both lines), asked for at the batch's first stage, so
 // that the batch's square roots, divisions and logarithms overlap the wait (docs/
@@ -69,11 +81,7 @@ __attribute__((always_inline)) inline void prefetch_partner_motion(std::uint32_t
                                                                    const PairSum* sums) {
   prefetch_line(&velocity[j]);
   prefetch_line(&omega[j]);
-  if (sums) {
-    const char* sum = reinterpret_cast<const char*>(&sums[j]);
-    prefetch_line(sum);
-    prefetch_line(sum + sizeof(PairSum) - 1);
-  }
+  if (sums) prefetch_sum(&sums[j]);
 }
 
 // The pair loop's gathers of the second particle j of pair k: position and type, and the lines
@@ -99,9 +107,7 @@ __attribute__((always_inline)) inline void prefetch_shared_lines(std::size_t i,
                                                                  const PairSum* sums) {
   prefetch_for_write(&velocity[i]);
   prefetch_for_write(&omega[i]);
-  const char* sum = reinterpret_cast<const char*>(&sums[i]);
-  prefetch_for_write(sum);
-  prefetch_for_write(sum + sizeof(PairSum) - 1);
+  prefetch_sum_for_write(&sums[i]);
 }
 
 // The per-particle pass's reads of the pair records in incidence entries [from, to): both cache
@@ -111,11 +117,7 @@ __attribute__((always_inline)) inline void prefetch_pair_records(std::uint32_t f
                                                                  std::uint32_t to,
                                                                  const std::uint32_t* incident,
                                                                  const PairSum* sum) {
-  for (std::uint32_t e = from; e < to; ++e) {
-    const char* record = reinterpret_cast<const char*>(&sum[incident[e] >> 1]);
-    prefetch_line(record);
-    prefetch_line(record + sizeof(PairSum) - 1);
-  }
+  for (std::uint32_t e = from; e < to; ++e) prefetch_sum(&sum[incident[e] >> 1]);
 }
 
 }  // namespace densa::engine

@@ -1,16 +1,18 @@
-// Micro-benchmarks of each force kernel alone, on the state of a packed system (N = 10^3,
-// phi = 0.56, the full model: lubrication, mu_p = 1, 30 % active, after 100 steps), whose data
-// fit in L2:
+// Micro-benchmarks of each force kernel alone, parameterised by N and phi (x100) like
+// bench/engine_bench.cpp, on the state of a packed system (the full model: lubrication,
+// mu_p = 1, 30 % active, dt = 2e-3, after 100 steps):
 // - the pair pass's kernels (engine/pair_kernels.hpp, engine/batch_resistances.hpp,
 //   engine/batch_log.hpp) in the order the pass runs them (engine/pair_pass.cpp), over the
-//   system's ~5000 listed pairs. Each is fed the inputs the earlier stages computed (precomputed
-//   here, outside the timing), so it measures its own arithmetic and branches. Items are the
-//   pairs it sees: all listed pairs for the images and the resistances, the pairs in range for
+//   system's first kWindow listed pairs, whose data fit in L2 at every N (so the mix of
+//   contacts, lubricated pairs and pairs apart is the state's own, and no load waits for
+//   memory). Each kernel is fed the inputs the earlier stages computed (precomputed here,
+//   outside the timing), so it measures its own arithmetic and branches. Items are the pairs it
+//   sees: all listed pairs of the window for the images and the resistances, those in range for
 //   the geometry and the surface velocity, the lubricated ones for the lubrication force, the
-//   touching ones for the contact force. Their sum per listed pair, against the pair pass's
-//   time per listed pair at each N (BM_Step's pair_us over its pairs, `densa bench`'s
-//   pair-eval/s), says how much of the pass is arithmetic and how much waiting for memory
-//   (docs/performance.md, "What bounds the pair kernel");
+//   touching ones for the contact force; the counter per_listed_pair_ns is the time over the
+//   window's listed pairs. The sum of the six per_listed_pair_ns, against BM_Step's pair_us per
+//   listed pair at the same N and phi, says how much of the pass is its arithmetic and how much
+//   waiting for memory (docs/performance.md, "What bounds the pair kernel");
 // - the activity's run directions, per active particle and step, and a tumble's new direction.
 // The Stokes drag is two products per particle inside the per-particle pass; BM_Step's reduce_us
 // times that pass whole.
@@ -19,7 +21,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "engine/batch_log.hpp"
@@ -31,7 +35,8 @@ namespace {
 
 namespace eng = densa::engine;
 
-constexpr std::size_t kBatch = 16;  // the pair pass's batch (engine/pair_pass.cpp)
+constexpr std::size_t kBatch = 16;     // the pair pass's batch (engine/pair_pass.cpp)
+constexpr std::size_t kWindow = 5000;  // listed pairs per benchmark (those of N = 10^3)
 
 // The benchmarked system's pairs, and what each stage of the pass computes for them.
 struct PairSamples {
@@ -49,85 +54,105 @@ struct PairSamples {
   std::vector<eng::Vec3> du;                // per pair in range
 };
 
-const PairSamples& samples() {
-  static const PairSamples s = [] {
-    PairSamples out;
-    eng::Parameters p;
-    p.system.n = 1000;
-    p.system.phi = 0.56;
-    p.active.fraction = 0.3;
-    p.active.force = 0.75;
-    p.run.dt = 2e-3;
-    out.sim = std::make_unique<eng::Simulation>(p);
-    out.sim->run_steps(100);
-    const eng::ParticleStore& ps = out.sim->particles();
-    const eng::PairList& pairs = out.sim->pairs();
-    const eng::LeesEdwardsBox& box = out.sim->box();
-    const eng::ForceCompute& forces = out.sim->forces();
-    out.contact = forces.contact_model();
-    double radius_of[2] = {p.system.radius_small, p.system.radius_large};
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b)
-        out.table[2 * a + b] =
-            eng::pair_constants(radius_of[a], radius_of[b], forces.lubrication_model(), true);
-    const std::size_t np = pairs.size();
-    out.r.resize(np);
-    out.d2.resize(np);
-    out.d.resize(np);
-    out.inv_d.resize(np);
-    out.xa.resize(np);
-    out.ya.resize(np);
-    out.cls.resize(np);
-    out.y_image.resize(np);
-    out.lubricated.resize(np);
-    for (std::size_t k = 0; k < np; ++k) {
-      const std::uint32_t i = pairs.first()[k], j = pairs.second()[k];
-      const eng::PairImage img = box.minimum_image(ps.position[i], ps.position[j]);
-      out.r[k] = img.r;
-      out.y_image[k] = img.y_image;
-      out.d2[k] = eng::norm2(img.r);
-      out.cls[k] = 2 * (ps.type[i] & 1) + (ps.type[j] & 1);
-      const eng::PairConstants& c = out.table[out.cls[k]];
-      if (!(out.d2[k] < c.reach2)) continue;
-      out.d[k] = std::sqrt(out.d2[k]);
-      out.inv_d[k] = 1.0 / out.d[k];
-      out.lubricated[k] =
-          eng::lubrication_resistances(c, out.d[k] - c.radius_sum, out.xa[k], out.ya[k]);
-      const eng::PairGeometry g = eng::pair_geometry(img.r, out.d[k], out.inv_d[k], c);
-      out.in_range.push_back(k);
-      out.geometry.push_back(g);
-      out.du.push_back(eng::surface_velocity_difference(
-          g, box.velocity_difference(ps.velocity[i], ps.velocity[j], img.y_image), ps.omega[i],
-          ps.omega[j]));
-    }
-    return out;
-  }();
-  return s;
+PairSamples make_samples(std::int64_t n, std::int64_t phi100) {
+  PairSamples out;
+  eng::Parameters p;
+  p.system.n = n;
+  p.system.phi = static_cast<double>(phi100) / 100.0;
+  p.active.fraction = 0.3;
+  p.active.force = 0.75;
+  p.run.dt = 2e-3;
+  out.sim = std::make_unique<eng::Simulation>(p);
+  out.sim->run_steps(100);
+  const eng::ParticleStore& ps = out.sim->particles();
+  const eng::PairList& pairs = out.sim->pairs();
+  const eng::LeesEdwardsBox& box = out.sim->box();
+  const eng::ForceCompute& forces = out.sim->forces();
+  out.contact = forces.contact_model();
+  const double radius_of[2] = {p.system.radius_small, p.system.radius_large};
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      out.table[2 * a + b] =
+          eng::pair_constants(radius_of[a], radius_of[b], forces.lubrication_model(), true);
+  const std::size_t np = std::min(kWindow, pairs.size());
+  out.r.resize(np);
+  out.d2.resize(np);
+  out.d.resize(np);
+  out.inv_d.resize(np);
+  out.xa.resize(np);
+  out.ya.resize(np);
+  out.cls.resize(np);
+  out.y_image.resize(np);
+  out.lubricated.resize(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::uint32_t i = pairs.first()[k], j = pairs.second()[k];
+    const eng::PairImage img = box.minimum_image(ps.position[i], ps.position[j]);
+    out.r[k] = img.r;
+    out.y_image[k] = img.y_image;
+    out.d2[k] = eng::norm2(img.r);
+    out.cls[k] = 2 * (ps.type[i] & 1) + (ps.type[j] & 1);
+    const eng::PairConstants& c = out.table[out.cls[k]];
+    if (!(out.d2[k] < c.reach2)) continue;
+    out.d[k] = std::sqrt(out.d2[k]);
+    out.inv_d[k] = 1.0 / out.d[k];
+    out.lubricated[k] =
+        eng::lubrication_resistances(c, out.d[k] - c.radius_sum, out.xa[k], out.ya[k]);
+    const eng::PairGeometry g = eng::pair_geometry(img.r, out.d[k], out.inv_d[k], c);
+    out.in_range.push_back(k);
+    out.geometry.push_back(g);
+    out.du.push_back(eng::surface_velocity_difference(
+        g, box.velocity_difference(ps.velocity[i], ps.velocity[j], img.y_image), ps.omega[i],
+        ps.omega[j]));
+  }
+  return out;
+}
+
+// One system per (N, phi): packing is not what is measured.
+const PairSamples& samples(const benchmark::State& state) {
+  static std::map<std::pair<std::int64_t, std::int64_t>, PairSamples> cache;
+  const std::pair<std::int64_t, std::int64_t> key{state.range(0), state.range(1)};
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, make_samples(key.first, key.second)).first;
+  return it->second;
+}
+
+void sizes(benchmark::internal::Benchmark* b) {
+  for (std::int64_t n : {1000, 10000})
+    for (std::int64_t phi : {50, 56}) b->Args({n, phi});
+  b->Args({100000, 56});
+}
+
+// Items processed, and the time per listed pair of the window.
+void count(benchmark::State& state, const PairSamples& s, std::int64_t items_per_iteration) {
+  state.SetItemsProcessed(state.iterations() * items_per_iteration);
+  state.counters["per_listed_pair_ns"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * static_cast<double>(s.d2.size()) * 1e-9,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // Stage 1: the minimum image (Lees-Edwards) and the squared distance of every listed pair.
 void BM_PairImages(benchmark::State& state) {
-  const PairSamples& s = samples();
+  const PairSamples& s = samples(state);
   const eng::ParticleStore& ps = s.sim->particles();
   const eng::PairList& pairs = s.sim->pairs();
   const eng::LeesEdwardsBox box = s.sim->box();
   for (auto _ : state) {
     double sum = 0.0;
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
+    for (std::size_t k = 0; k < s.d2.size(); ++k) {
       const eng::PairImage img =
           box.minimum_image(ps.position[pairs.first()[k]], ps.position[pairs.second()[k]]);
       sum += eng::norm2(img.r) + img.y_image;
     }
     benchmark::DoNotOptimize(sum);
   }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pairs.size()));
+  count(state, s, static_cast<std::int64_t>(s.d2.size()));
 }
-BENCHMARK(BM_PairImages);
+BENCHMARK(BM_PairImages)->Apply(sizes);
 
 // Stage 2: d, 1/d and the lubrication resistances X_A, Y_A of a batch of 16 pairs, with the
 // batch's logarithms two at a time, as the pass does.
 void BM_PairResistances(benchmark::State& state) {
-  const PairSamples& s = samples();
+  const PairSamples& s = samples(state);
   const std::size_t np = s.d2.size();
   double d2[kBatch + 1], d[kBatch + 1], inv_d[kBatch + 1], xa[kBatch + 1], ya[kBatch + 1];
   double log_arg[kBatch + 1], log_val[kBatch + 1];
@@ -151,13 +176,13 @@ void BM_PairResistances(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(sum);
   }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(np));
+  count(state, s, static_cast<std::int64_t>(np));
 }
-BENCHMARK(BM_PairResistances);
+BENCHMARK(BM_PairResistances)->Apply(sizes);
 
 // Stage 3, first: the normal, the gap and the lever arms of each pair in range.
 void BM_PairGeometry(benchmark::State& state) {
-  const PairSamples& s = samples();
+  const PairSamples& s = samples(state);
   for (auto _ : state) {
     double sum = 0.0;
     for (std::size_t k : s.in_range) {
@@ -166,14 +191,14 @@ void BM_PairGeometry(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(sum);
   }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.in_range.size()));
+  count(state, s, static_cast<std::int64_t>(s.in_range.size()));
 }
-BENCHMARK(BM_PairGeometry);
+BENCHMARK(BM_PairGeometry)->Apply(sizes);
 
 // The relative velocity of the surface points, u_i - u_j (with the image's shear velocity)
 // minus (l_i w_i + l_j w_j) x n, of each pair in range.
 void BM_SurfaceVelocity(benchmark::State& state) {
-  const PairSamples& s = samples();
+  const PairSamples& s = samples(state);
   const eng::ParticleStore& ps = s.sim->particles();
   const eng::PairList& pairs = s.sim->pairs();
   const eng::LeesEdwardsBox box = s.sim->box();
@@ -189,14 +214,14 @@ void BM_SurfaceVelocity(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(sum);
   }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.in_range.size()));
+  count(state, s, static_cast<std::int64_t>(s.in_range.size()));
 }
-BENCHMARK(BM_SurfaceVelocity);
+BENCHMARK(BM_SurfaceVelocity)->Apply(sizes);
 
 // The lubrication force (squeeze and shear) of each pair within the lubrication cutoff, from
 // its resistances.
 void BM_LubricationForce(benchmark::State& state) {
-  const PairSamples& s = samples();
+  const PairSamples& s = samples(state);
   std::int64_t lubricated = 0;
   for (auto _ : state) {
     double sum = 0.0;
@@ -211,16 +236,16 @@ void BM_LubricationForce(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(sum);
   }
-  state.SetItemsProcessed(state.iterations() * lubricated);
+  count(state, s, lubricated);
 }
-BENCHMARK(BM_LubricationForce);
+BENCHMARK(BM_LubricationForce)->Apply(sizes);
 
 // The contact force of each touching pair: the spring rotated into the tangent plane, the
 // Coulomb limit, the Hookean normal force. With dt = 0 the springs keep their lengths, so that
 // every iteration sees the same springs (with the run's dt they would grow to the Coulomb limit
 // over the iterations); the same operations run either way.
 void BM_ContactForce(benchmark::State& state) {
-  const PairSamples& s = samples();
+  const PairSamples& s = samples(state);
   const std::vector<eng::Vec3>& history = s.sim->pairs().history();
   std::vector<std::size_t> touching;
   std::vector<eng::Vec3> xi;
@@ -229,8 +254,12 @@ void BM_ContactForce(benchmark::State& state) {
       touching.push_back(q);
       xi.push_back(history[s.in_range[q]]);
     }
-  double dt = 0.0;
-  benchmark::DoNotOptimize(dt);
+  // dt from an escaped variable (so that it is not folded) copied into one whose address does
+  // not escape: otherwise every store to a spring may alias it, and the reload of dt after each
+  // one made the loop three times slower (the first version of this benchmark).
+  double dt_escaped = 0.0;
+  benchmark::DoNotOptimize(dt_escaped);
+  const double dt = dt_escaped;
   for (auto _ : state) {
     double sum = 0.0;
     for (std::size_t c = 0; c < touching.size(); ++c) {
@@ -240,10 +269,11 @@ void BM_ContactForce(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(sum);
   }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(touching.size()));
-  state.counters["touching"] = static_cast<double>(touching.size());
+  count(state, s, static_cast<std::int64_t>(touching.size()));
+  state.counters["touching_share"] =
+      static_cast<double>(touching.size()) / static_cast<double>(s.d2.size());
 }
-BENCHMARK(BM_ContactForce);
+BENCHMARK(BM_ContactForce)->Apply(sizes);
 
 }  // namespace
 
@@ -254,7 +284,7 @@ namespace {
 // only at a tumble. Each iteration is one step later (dt / tau_p = 2e-3 runs), so about one
 // particle in 500 tumbles per iteration, as in the run.
 void BM_RunDirection(benchmark::State& state) {
-  const PairSamples& s = samples();
+  const PairSamples& s = samples(state);
   const eng::ParticleStore& ps = s.sim->particles();
   const eng::Activity& activity = s.sim->activity();
   std::vector<std::int64_t> ids;
@@ -272,12 +302,12 @@ void BM_RunDirection(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(ids.size()));
 }
-BENCHMARK(BM_RunDirection);
+BENCHMARK(BM_RunDirection)->Args({1000, 56});
 
 // A tumble: a new uniform direction on the sphere from the seed, the particle's id and its
 // tumble index (counter-based, so any thread count and a restart give the same one).
 void BM_TumbleDirection(benchmark::State& state) {
-  const PairSamples& s = samples();
+  const PairSamples& s = samples(state);
   const eng::Activity& activity = s.sim->activity();
   double time = s.sim->time();
   for (auto _ : state) {
@@ -288,6 +318,6 @@ void BM_TumbleDirection(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * 1000);
 }
-BENCHMARK(BM_TumbleDirection);
+BENCHMARK(BM_TumbleDirection)->Args({1000, 56});
 
 }  // namespace

@@ -5,7 +5,7 @@
 # 2. the full model from N = 1e3 to 1e6 (cost per particle-step, 2-thread speed-up, peak RSS);
 # 3. software prefetch forced on and off at N = 1e4 and 1e5 (is run.prefetch = auto right here?);
 # 4. the Google Benchmark kernels (cell list, rebuild, step, stress, thermo, VTK write, render);
-# 5. checkpoints of bench/full_model.toml at N = 1e3, 1e4, 1e5 and 1e6, in one process, three
+# 5. checkpoints of bench/full_model.toml at N = 1e3, 1e4, 1e5 and 1e6, in one process, six
 #    rounds: each state with 1 thread pinned on CPU 0, on CPU 1, and 2 threads on both
 #    (`densa bench --per-cpu --rounds`). Its summary takes the ratios inside each round: the
 #    cost per particle-step against N on one core, and 2 threads against the two CPUs alone.
@@ -39,14 +39,15 @@ echo "== 5. pinned rounds in one process: 1 thread on each CPU, 2 threads on bot
 for n in 1000 10000 100000 1000000; do
   "$densa" run "$here/bench/full_model.toml" --set system.n=$n --out "$out/state_n$n" >/dev/null
 done
-# Three rounds through the four states; in each, every state runs 3e7 particle-steps with
-# 1 thread pinned to each CPU, then with 2 threads. The summary's ratios are taken inside each
+# Six rounds through the four states; in each, every state runs 1.5e7 particle-steps with
+# 1 thread pinned to each CPU, then with 2 threads (a VM's phases last minutes: shorter entries
+# in more rounds leave the medians less to one phase, in the time of three rounds of 3e7). The summary's ratios are taken inside each
 # round: "/ first case" on a pinned 1-thread row is the cost per particle-step of N = 1e3 over
 # that of its N on the same CPU; "/ 1 thread" on a 2-thread row is 2 threads over the mean of
 # the two pinned CPUs alone (2.0 would be perfect).
 if (($(nproc) >= 2)); then
   "$densa" bench "$out"/state_n{1000,10000,100000,1000000}/checkpoint.bin --threads 1 2 \
-    --per-cpu --rounds 3 --particle-steps 3e7 --json "$out/rounds.json"
+    --per-cpu --rounds 6 --particle-steps 1.5e7 --json "$out/rounds.json"
 else
   echo "   (needs 2 CPUs)"
 fi

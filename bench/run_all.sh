@@ -41,10 +41,10 @@ for n in 1000 10000 100000 1000000; do
 done
 # Six rounds through the four states; in each, every state runs 1.5e7 particle-steps with
 # 1 thread pinned to each CPU, then with 2 threads (a VM's phases last minutes: shorter entries
-# in more rounds leave the medians less to one phase, in the time of three rounds of 3e7). The summary's ratios are taken inside each
-# round: "/ first case" on a pinned 1-thread row is the cost per particle-step of N = 1e3 over
-# that of its N on the same CPU; "/ 1 thread" on a 2-thread row is 2 threads over the mean of
-# the two pinned CPUs alone (2.0 would be perfect).
+# in more rounds leave the medians less to one phase, in the time of three rounds of 3e7). The
+# summary's ratios are taken inside each round: "/ first case" on a pinned 1-thread row is the
+# cost per particle-step of N = 1e3 over that of its N on the same CPU; "/ 1 thread" on a
+# 2-thread row is 2 threads over the mean of the two pinned CPUs alone (2.0 would be perfect).
 if (($(nproc) >= 2)); then
   "$densa" bench "$out"/state_n{1000,10000,100000,1000000}/checkpoint.bin --threads 1 2 \
     --per-cpu --rounds 6 --particle-steps 1.5e7 --json "$out/rounds.json"

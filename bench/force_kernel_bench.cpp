@@ -9,8 +9,8 @@
 //   outside the timing), so it measures its own arithmetic and branches. Items are the pairs it
 //   sees: all listed pairs of the window for the images and the resistances, those in range for
 //   the geometry and the surface velocity, the lubricated ones for the lubrication force, the
-//   touching ones for the contact force; the counter per_listed_pair_ns is the time over the
-//   window's listed pairs. The sum of the six per_listed_pair_ns, against BM_Step's pair_us per
+//   touching ones for the contact force; the counter per_listed_pair is the time over the
+//   window's listed pairs. The sum of the six per_listed_pair, against BM_Step's pair_us per
 //   listed pair at the same N and phi, says how much of the pass is its arithmetic and how much
 //   waiting for memory (docs/performance.md, "What bounds the pair kernel");
 // - the activity's run directions, per active particle and step, and a tumble's new direction.
@@ -122,12 +122,12 @@ void sizes(benchmark::internal::Benchmark* b) {
   b->Args({100000, 56});
 }
 
-// Items processed, and the time per listed pair of the window.
+// Items processed, and the time per listed pair of the window (in seconds; printed as ns).
 void count(benchmark::State& state, const PairSamples& s, std::int64_t items_per_iteration) {
   state.SetItemsProcessed(state.iterations() * items_per_iteration);
-  state.counters["per_listed_pair_ns"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * static_cast<double>(s.d2.size()) * 1e-9,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["per_listed_pair"] = benchmark::Counter(
+      static_cast<double>(s.d2.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 // Stage 1: the minimum image (Lees-Edwards) and the squared distance of every listed pair.

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench/bench_systems.hpp"
 #include "engine/cell_list.hpp"
 #include "engine/simulation.hpp"
 #include "engine/stress.hpp"
@@ -16,20 +17,10 @@
 
 namespace {
 
+using densa::bench::bench_params;
+using densa::bench::sizes;
 using densa::engine::Parameters;
 using densa::engine::Simulation;
-
-// The benchmarked model at N and phi (x100): 30 % active, dt = 2e-3.
-Parameters bench_params(std::int64_t n, std::int64_t phi100, bool lubrication) {
-  Parameters p;
-  p.system.n = n;
-  p.system.phi = static_cast<double>(phi100) / 100.0;
-  p.lubrication.enabled = lubrication;
-  p.active.fraction = 0.3;
-  p.active.force = 0.75;
-  p.run.dt = 2e-3;
-  return p;
-}
 
 // One packed system per (N, phi, lubrication): packing is not what is measured.
 Simulation& system_for(std::int64_t n, std::int64_t phi100, bool lubrication) {
@@ -40,12 +31,6 @@ Simulation& system_for(std::int64_t n, std::int64_t phi100, bool lubrication) {
     slot->run_steps(100);
   }
   return *slot;
-}
-
-void sizes(benchmark::internal::Benchmark* b) {
-  for (std::int64_t n : {1000, 10000})
-    for (std::int64_t phi : {50, 56}) b->Args({n, phi});
-  b->Args({100000, 56});
 }
 
 void BM_CellListBuild(benchmark::State& state) {

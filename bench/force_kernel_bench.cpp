@@ -1,6 +1,6 @@
 // Micro-benchmarks of each force kernel alone, parameterised by N and phi (x100) like
-// bench/engine_bench.cpp, on the state of a packed system (the full model: lubrication,
-// mu_p = 1, 30 % active, dt = 2e-3, after 100 steps):
+// bench/engine_bench.cpp (bench/bench_systems.hpp), on the state of a packed system (the full
+// model: lubrication, mu_p = 1, 30 % active, dt = 2e-3, after 100 steps):
 // - the pair pass's kernels (engine/pair_kernels.hpp, engine/batch_resistances.hpp,
 //   engine/batch_log.hpp) in the order the pass runs them (engine/pair_pass.cpp), over the
 //   system's first kWindow listed pairs, whose data fit in L2 at every N (so the mix of
@@ -26,6 +26,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench/bench_systems.hpp"
 #include "engine/batch_log.hpp"
 #include "engine/batch_resistances.hpp"
 #include "engine/pair_kernels.hpp"
@@ -56,12 +57,7 @@ struct PairSamples {
 
 PairSamples make_samples(std::int64_t n, std::int64_t phi100) {
   PairSamples out;
-  eng::Parameters p;
-  p.system.n = n;
-  p.system.phi = static_cast<double>(phi100) / 100.0;
-  p.active.fraction = 0.3;
-  p.active.force = 0.75;
-  p.run.dt = 2e-3;
+  const eng::Parameters p = densa::bench::bench_params(n, phi100, true);
   out.sim = std::make_unique<eng::Simulation>(p);
   out.sim->run_steps(100);
   const eng::ParticleStore& ps = out.sim->particles();
@@ -116,11 +112,7 @@ const PairSamples& samples(const benchmark::State& state) {
   return it->second;
 }
 
-void sizes(benchmark::internal::Benchmark* b) {
-  for (std::int64_t n : {1000, 10000})
-    for (std::int64_t phi : {50, 56}) b->Args({n, phi});
-  b->Args({100000, 56});
-}
+using densa::bench::sizes;
 
 // Items processed, and the time per listed pair of the window (in seconds; printed as ns).
 void count(benchmark::State& state, const PairSamples& s, std::int64_t items_per_iteration) {

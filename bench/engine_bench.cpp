@@ -1,16 +1,22 @@
 // Micro-benchmarks of the step loop's kernels, parameterised by N and phi (x100):
 // cell-list build, Verlet rebuild, the force pass (pairs + per-particle sums), a whole step,
-// ten systems stepped in turn (the pair loop without a learnt branch history), the stress and
-// the thermo sample. Run: build/bench/densa_microbench --benchmark_filter=...
+// ten systems stepped in turn (the pair loop without a learnt branch history), the per-particle
+// pass and the drift alone, the stress and the thermo sample. Run: build/bench/densa_microbench
+// --benchmark_filter=...
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
+#include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "bench/bench_systems.hpp"
 #include "engine/cell_list.hpp"
+#include "engine/drift.hpp"
 #include "engine/simulation.hpp"
 #include "engine/stress.hpp"
 #include "engine/thermo.hpp"
@@ -19,8 +25,13 @@ namespace {
 
 using densa::bench::bench_params;
 using densa::bench::sizes;
+using densa::engine::Drift;
+using densa::engine::ForceCompute;
+using densa::engine::PairRanges;
 using densa::engine::Parameters;
+using densa::engine::ParticleStore;
 using densa::engine::Simulation;
+using densa::engine::Vec3;
 
 // One packed system per (N, phi, lubrication): packing is not what is measured.
 Simulation& system_for(std::int64_t n, std::int64_t phi100, bool lubrication) {
@@ -103,6 +114,72 @@ void BM_StepTenSystemsInTurn(benchmark::State& state) {
   state.counters["pair_us"] = 1e6 * (pair_after - pair_before) / system_steps;  // per system step
 }
 BENCHMARK(BM_StepTenSystemsInTurn)->Args({1000, 56})->Unit(benchmark::kMicrosecond);
+
+// The step's two passes over particles alone, on one thread, each on a packed system of its own
+// (they change its state): the per-particle pass (engine/particle_pass.cpp: the pair sums, drag,
+// activity, external force and the closing half kick) and the drift (engine/drift.cpp: the
+// opening half kick, the move and the skin's displacement). In a step they follow the pair pass,
+// which has just had the same particles in cache; alone, they read them from wherever the
+// previous pass left them, so from N = 10^4 up their arrays come from L3 and memory.
+// per_particle: seconds per particle (printed in ns).
+Simulation& own_system_for(std::int64_t n, std::int64_t phi100, const std::string& user) {
+  static std::map<std::tuple<std::int64_t, std::int64_t, std::string>, std::unique_ptr<Simulation>>
+      cache;
+  auto& slot = cache[{n, phi100, user}];
+  if (!slot) {
+    slot = std::make_unique<Simulation>(bench_params(n, phi100, true));
+    slot->run_steps(100);
+  }
+  return *slot;
+}
+
+void count_particles(benchmark::State& state, std::size_t n) {
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
+  state.counters["per_particle"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
+}
+
+// detail: an observed step's pass, which sums every particle's pair records in pair order;
+// without it, an unobserved step's, which takes the sums the pair pass added up (here zero: the
+// evaluation before the loop cleared them, and the arithmetic is the same).
+void BM_ParticlePass(benchmark::State& state, bool detail) {
+  Simulation& sim = own_system_for(state.range(0), state.range(1), "particle pass");
+  ParticleStore& p = sim.particles();
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);  // one range of pairs: no cut particles
+  ForceCompute forces(sim.params());
+  forces.compute(p, sim.pairs(), sim.box(), sim.activity(), sim.time(), sim.dt(), 0.0, detail);
+  const double half_kick = 0.5 * sim.dt();
+  for (auto _ : state) {
+    const bool finite = forces.particle_pass(p, sim.pairs(), sim.box(), sim.activity(), sim.time(),
+                                             half_kick, detail, 0, 1);
+    benchmark::DoNotOptimize(finite);
+  }
+  omp_set_num_threads(threads);
+  count_particles(state, p.size());
+}
+BENCHMARK_CAPTURE(BM_ParticlePass, unobserved, false)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ParticlePass, observed, true)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+
+// Forces and torques zero, so that the velocities stay those of the state over many iterations
+// (the arithmetic is the same).
+void BM_Drift(benchmark::State& state) {
+  Simulation& sim = own_system_for(state.range(0), state.range(1), "drift");
+  ParticleStore& p = sim.particles();
+  std::fill(p.force.begin(), p.force.end(), Vec3{});
+  std::fill(p.torque.begin(), p.torque.end(), Vec3{});
+  std::vector<Drift::ThreadResult> results(1);
+  const PairRanges one_thread;  // no ranges: the drift of a thread alone, in store order
+  Drift drift(p, one_thread, sim.box(), sim.dt(), sim.params().shear.rate, results,
+              [](double) { return false; });
+  for (auto _ : state) {
+    drift.run(0, 1);
+    benchmark::DoNotOptimize(results.data());
+  }
+  count_particles(state, p.size());
+}
+BENCHMARK(BM_Drift)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 
 void BM_Stress(benchmark::State& state) {
   Simulation& sim = system_for(state.range(0), state.range(1), true);

@@ -32,13 +32,6 @@ double ForceCompute::pair_load_imbalance() const {
   return used > 1 ? worst / (sum / used) - 1.0 : 0.0;
 }
 
-double ForceCompute::drag_coefficient(double radius) const {
-  return 6.0 * M_PI * viscosity_ * radius;
-}
-double ForceCompute::rotational_drag_coefficient(double radius) const {
-  return 8.0 * M_PI * viscosity_ * radius * radius * radius;
-}
-
 void ForceCompute::refresh_constants(const ParticleStore& p) {
   // One radius per size class (the bidisperse model of SPEC §1): the table depends on it.
   double radius_of[2] = {0.0, 0.0};
@@ -67,25 +60,9 @@ ContactForce ForceCompute::contact_forces(const ParticleStore& p, const PairList
   return spring_forces(contact_, g, pairs.history()[k]);
 }
 
-// How many particles ahead the per-particle pass asks for the pair records, and whether it
-// does: once the records are well beyond L2 (measured here: 16 L2s, between N = 3 x 10^4,
-// 7 MB of records, where it was neutral, and 10^5, 24 MB, where the pass took 0.70 of its
-// time; 0.72-0.76 at 10^6; +20 % at 10^4, where the records are still in a cache).
-constexpr std::size_t kRecordPrefetchAhead = 4;
 // The pair pass offers its threads' busy times to PairRanges::rebalance over windows of this
 // many evaluations.
 constexpr int kBalanceWindow = 20;
-// How many particles ahead the per-particle pass asks for the records another thread wrote: a
-// line from the other core takes 250-270 ns here, some 20 particles of the pass (fourteenth
-// session, 2 threads, in one process: 24 ahead instead of the ninth session's 8 took the pass's
-// time to 0.95 at N = 10^4).
-constexpr std::size_t kRemoteRecordsAhead = 24;
-// How many particles ahead the per-particle pass of a team asks for the lines it writes that the
-// other thread had: the velocities and spins its pair pass read as partners, and the sums its
-// pair pass added to (docs/performance.md, fourteenth session: with the records 24 ahead, the
-// pass's time 0.69 at N = 10^3 and 0.73 at 10^4 on 2 threads, the step 1.04 and 1.05).
-constexpr std::size_t kSharedLinesAhead = 16;
-
 namespace {
 
 bool gathers_exceed_l2(std::size_t n) {
@@ -127,26 +104,15 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
   const std::size_t nthreads = static_cast<std::size_t>(omp_get_max_threads());
   if (thread_pair_seconds_.size() < nthreads) thread_pair_seconds_.resize(nthreads, 0.0);
 
-  const PairSum* sum = pair_forces_.sum.data();
-  const auto& start = pairs.incident_start();
-  const auto& incident = pairs.incident();
-  const bool active_on = activity.on_at(time);
-  const double fa = activity.force();
-  const double runs = activity.runs_since_start(time);
-  const Vec3 vorticity = box.flow_vorticity();
   const std::size_t n = p.size();
   const bool in_team = opens_team(n);
   ranges_.update(pairs, n, in_team ? nthreads : 1);
   if (range_seconds_.size() != ranges_.ranges()) range_seconds_.assign(ranges_.ranges(), 0.0);
   if (particle_sum_.size() != n) assign_on_huge_pages(particle_sum_, n, PairSum{});
-  PairSum* particle_sum = particle_sum_.data();
-  const std::uint8_t* particle_cut = ranges_.particle_cuts();
-  const std::uint32_t* records_start = ranges_.records_from();
   prefetch_partners_ = prefetch_ == PrefetchMode::on ||
                        (prefetch_ == PrefetchMode::automatic && gathers_exceed_l2(n));
   prefetch_records_ = prefetch_ == PrefetchMode::on ||
                       (prefetch_ == PrefetchMode::automatic && records_exceed_caches(pairs.size()));
-  const bool prefetch_records = prefetch_records_;
   double max_overlap = 0.0;
   bool finite = true;
   double t1 = t0, t_opened = t0;
@@ -199,66 +165,9 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
 #pragma omp master
     t1 = omp_get_wtime();
 
-    // ---- particle pass: own pairs in fixed order, one-body forces, closing kick -----------
-    // Each thread finishes the particles its pair ranges list first, whose sums it holds.
-    bool thread_finite = true;
-    const auto team = static_cast<std::size_t>(omp_get_num_threads());
-    for (std::size_t range = me; range < ranges_.ranges(); range += team)
-      for (std::size_t i = ranges_.particle_begin(range); i < ranges_.particle_end(range); ++i) {
-        Vec3 f{}, t{};
-        std::uint32_t records_from = start[i + 1];  // no records
-        if (detail) {
-          records_from = start[i];
-          if (prefetch_records && i + kRecordPrefetchAhead < n)
-            prefetch_pair_records(start[i + kRecordPrefetchAhead],
-                                  start[i + kRecordPrefetchAhead + 1], incident.data(), sum);
-        } else {
-          // Added up in the pair pass, in pair order (for a cut particle, its home range's
-          // pairs, the first terms); cleared for the next evaluation.
-          f = particle_sum[i].force;
-          t = particle_sum[i].torque_unit;
-          particle_sum[i] = PairSum{};
-          if (particle_cut && particle_cut[i]) records_from = records_start[i];
-          // Records another thread wrote come from its cache, a round trip between cores each:
-          // asked for a few particles ahead (docs/performance.md, ninth session).
-          const std::size_t ahead = i + kRemoteRecordsAhead;
-          if (particle_cut && ahead < n && (particle_cut[ahead] & kRecordsElsewhere))
-            prefetch_pair_records(records_start[ahead], start[ahead + 1], incident.data(), sum);
-          // The closing kick's stores and the sum's clearing wait for the lines the other thread
-          // holds (the particles near the seams of the pair list), unless they are asked for
-          // first, for writing.
-          if (particle_cut && i + kSharedLinesAhead < n)
-            prefetch_shared_lines(i + kSharedLinesAhead, p.velocity.data(), p.omega.data(),
-                                  particle_sum);
-        }
-        // Then the records, in pair order: the same sum.
-        for (std::uint32_t e = records_from; e < start[i + 1]; ++e) {
-          const std::uint32_t entry = incident[e];
-          const PairSum& s = sum[entry >> 1];
-          if (entry & 1U) {
-            f -= s.force;
-          } else {
-            f += s.force;
-          }
-          t += s.torque_unit;
-        }
-        const double a = p.radius[i];
-        t *= a;
-        // Stokes drag F = 6 pi eta a (U(r) - u), T = 8 pi eta a^3 (Omega - w)  (SPEC §1 item 1)
-        f += drag_coefficient(a) * (box.flow_velocity(p.position[i]) - p.velocity[i]);
-        t += rotational_drag_coefficient(a) * (vorticity - p.omega[i]);
-        // Activity F_a e_i (SPEC §1 item 4)
-        if (active_on && p.active[i]) f += fa * activity.run_direction(p.id[i], runs, p.tumble[i]);
-        f += p.external_force[i];
-        p.force[i] = f;
-        p.torque[i] = t;
-        // Closing half kick of velocity Verlet (SPEC §1 "Dynamics"), while f and t are at hand.
-        if (half_kick > 0.0) {
-          p.velocity[i] += (half_kick / p.mass[i]) * f;
-          p.omega[i] += (half_kick / p.inertia[i]) * t;
-        }
-        thread_finite = thread_finite && std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
-      }
+    // ---- particle pass (engine/particle_pass.cpp) ------------------------------------------
+    const bool thread_finite = particle_pass(p, pairs, box, activity, time, half_kick, detail, me,
+                                             static_cast<std::size_t>(omp_get_num_threads()));
     mine.finite = thread_finite;
     if (teamed) mine.done_at = omp_get_wtime();
   };

@@ -11,6 +11,7 @@
 // No atomics: the result is bitwise the same for any thread count, and with or without detail.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "engine/activity.hpp"
@@ -89,8 +90,13 @@ class ForceCompute {
   std::int64_t pair_rebalances() const { return ranges_.rebalances(); }
   // Tests and benchmarks: start the following evaluations from these shares.
   void set_pair_shares(std::vector<double> shares) { ranges_.set_shares(std::move(shares)); }
-  double drag_coefficient(double radius) const;             // 6 pi eta a
-  double rotational_drag_coefficient(double radius) const;  // 8 pi eta a^3
+  // In the header: the particle pass (engine/particle_pass.cpp) inlines them.
+  double drag_coefficient(double radius) const {  // 6 pi eta a
+    return 6.0 * M_PI * viscosity_ * radius;
+  }
+  double rotational_drag_coefficient(double radius) const {  // 8 pi eta a^3
+    return 8.0 * M_PI * viscosity_ * radius * radius * radius;
+  }
 
   // Busy time of the slowest thread over the mean, minus 1, in the pair pass (0: balanced),
   // accumulated since the last reset_load_balance().
@@ -103,6 +109,14 @@ class ForceCompute {
 
   double pair_seconds = 0.0;
   double reduce_seconds = 0.0;
+
+  // The particle pass alone (engine/particle_pass.cpp), as thread `me` of a team of `team`
+  // runs it after the pair pass: for the benchmarks, after an evaluation of the same state
+  // (which leaves the per-particle sums cleared, so that the forces are the one-body ones).
+  // False when a force or torque is not a number.
+  bool particle_pass(ParticleStore& particles, const PairList& pairs, const LeesEdwardsBox& box,
+                     const Activity& activity, double time, double half_kick, bool detail,
+                     std::size_t me, std::size_t team);
 
  private:
   ContactModel contact_;

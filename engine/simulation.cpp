@@ -8,17 +8,13 @@
 #include <cmath>
 #include <numeric>
 
+#include "engine/drift.hpp"
 #include "engine/errors.hpp"
 #include "engine/packing.hpp"
 #include "engine/prefetch.hpp"
 #include "engine/time_step.hpp"
 
 namespace densa::engine {
-
-namespace {
-// How many particles ahead the drift asks for the positions it will write (several threads).
-constexpr std::size_t kPositionsAhead = 8;
-}  // namespace
 
 void Simulation::validate(const Parameters& p) {
   auto positive = [](double v, const char* key) {
@@ -269,91 +265,11 @@ void Simulation::step() {
 
   // Opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
   // u += dt/2 F/m, w += dt/2 T/I, r += dt u. Run by the force pass's threads in its parallel
-  // region, before the pair pass (ForceCompute::Opening): one region per step.
-  struct Drift final : ForceCompute::Opening {
-    const Simulation& sim;
-    ParticleStore& p;
-    const PairRanges& ranges;
-    std::vector<DriftResult>& result;
-    const LeesEdwardsBox box;
-    const double half, dt, rate;
-
-    Drift(const Simulation& s, ParticleStore& store, const PairRanges& r,
-          std::vector<DriftResult>& out)
-        : sim(s),
-          p(store),
-          ranges(r),
-          result(out),
-          box(s.box_),
-          half(0.5 * s.dt_),
-          dt(s.dt_),
-          rate(s.params_.shear.rate) {}
-
-    void run(int thread, int team) override {
-      const std::size_t n = p.size();
-      Vec3* position = p.position.data();
-      Vec3* velocity = p.velocity.data();
-      Vec3* omega = p.omega.data();
-      Vec3* displacement = p.displacement.data();
-      const Vec3* force = p.force.data();
-      const Vec3* torque = p.torque.data();
-      const double* mass = p.mass.data();
-      const double* inertia = p.inertia.data();
-      double disp2 = 0.0;
-      bool ok = true;
-      auto drift = [&](std::size_t i) __attribute__((always_inline)) {
-        velocity[i] += (half / mass[i]) * force[i];
-        omega[i] += (half / inertia[i]) * torque[i];
-        // Non-affine displacement (for the skin criterion): (u - rate y x) dt.
-        Vec3 na = velocity[i];
-        na.x -= rate * position[i].y;
-        displacement[i] += dt * na;
-        disp2 = std::max(disp2, norm2(displacement[i]));
-        position[i] += dt * velocity[i];
-        box.wrap(position[i], velocity[i]);
-        const Vec3 r = position[i], u = velocity[i];
-        ok = ok && std::isfinite(r.x + r.y + r.z + u.x + u.y + u.z);
-      };
-      const auto me = static_cast<std::size_t>(thread), size = static_cast<std::size_t>(team);
-      // Each thread drifts the particles it finishes in the force pass (PairRanges; those of the
-      // last pass unless the shares moved): it wrote their forces and velocities, and its pair
-      // pass reads them first, so they stay in its cache (docs/performance.md: +3-5 % on 2
-      // threads at N = 10^4). Particles are independent here: any split gives the same bits.
-      if (ranges.ranges() > 1 && ranges.particle_end(ranges.ranges() - 1) == n) {
-        for (std::size_t r = me; r < ranges.ranges(); r += size)
-          for (std::size_t i = ranges.particle_begin(r); i < ranges.particle_end(r); ++i) {
-            // The other thread read the positions near the seams as partners in the last pair
-            // pass: their lines are asked back a few particles ahead of the stores (2 threads,
-            // measured per trial: +1-2.5 % at N = 10^3 and 10^4; docs/performance.md).
-            if (i + kPositionsAhead < n) prefetch_for_write(position + i + kPositionsAhead);
-            drift(i);
-          }
-      } else {
-        for (std::size_t i = n * me / size; i < n * (me + 1) / size; ++i) drift(i);
-      }
-      result[me].max_disp2 = disp2;
-      result[me].finite = ok;
-    }
-
-    // The forces follow in the same region unless a position is not a number or the list
-    // needs a rebuild (both seen alike by every thread: they read the same results).
-    bool proceed(int team) const override {
-      const DriftResult all = combined(team);
-      return all.finite && !sim.needs_rebuild(all.max_disp2);
-    }
-
-    DriftResult combined(int team) const {
-      DriftResult all;
-      for (int t = 0; t < team; ++t) {
-        all.max_disp2 = std::max(all.max_disp2, result[static_cast<std::size_t>(t)].max_disp2);
-        all.finite = all.finite && result[static_cast<std::size_t>(t)].finite;
-      }
-      return all;
-    }
-  };
+  // region, before the pair pass (engine/drift.hpp): one region per step.
   const auto threads = static_cast<std::size_t>(omp_get_max_threads());
   if (drift_result_.size() < threads) drift_result_.resize(threads);
-  Drift drift(*this, p, forces_.pair_ranges(), drift_result_);
+  Drift drift(p, forces_.pair_ranges(), box_, dt_, params_.shear.rate, drift_result_,
+              [this](double max_disp2) { return needs_rebuild(max_disp2); });
 
   // Forces at t(n+1) and, in the same pass, the closing half kick u += dt/2 F/m.
   const double half = 0.5 * dt_;
@@ -365,7 +281,7 @@ void Simulation::step() {
     timers_.reduce += forces_.reduce_seconds;
     forces_.pair_seconds = forces_.reduce_seconds = 0.0;
   } else {
-    const DriftResult all = drift.combined(forces_.opening_team);
+    const Drift::ThreadResult all = drift.combined(forces_.opening_team);
     // Nothing downstream (images, cells, pairs) is defined for a position that is not a number.
     // (A spin that is not a number goes into the pair forces, whose health check names the
     // pair.)

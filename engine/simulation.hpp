@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "engine/activity.hpp"
+#include "engine/drift.hpp"
 #include "engine/force_compute.hpp"
 #include "engine/kernel_timers.hpp"
 #include "engine/lees_edwards_box.hpp"
@@ -106,13 +107,8 @@ class Simulation {
   ForceCompute forces_;
   Activity activity_;
   ForceStats last_stats_;
-  // Each thread's part of the drift's skin criterion and health (Simulation::step), one cache
-  // line each.
-  struct alignas(64) DriftResult {
-    double max_disp2 = 0.0;
-    bool finite = true;
-  };
-  std::vector<DriftResult> drift_result_;
+  // Each thread's part of the drift's skin criterion and health (engine/drift.hpp).
+  std::vector<Drift::ThreadResult> drift_result_;
   KernelTimers timers_;
   double dt_ = 0.0;
   double time_ = 0.0;

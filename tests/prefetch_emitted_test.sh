@@ -36,7 +36,7 @@ expect 'ForceCompute::pair_pass<true, true>(' 6 'far segments and batches, detai
 expect 'ForceCompute::pair_pass<false, false>(' 6 'contact-only loop'
 # the particle pass's pair records (observed steps, and the cut particles' remote records), and
 # in a team the velocity, spin and both sum lines for writing (prefetch_shared_lines)
-expect 'ForceCompute::evaluate(' 8 'pair records and shared lines'
-# the drift's positions for writing
-expect 'Simulation::step()::Drift::run(' 1 'drift'
+expect 'ForceCompute::particle_pass(' 8 'pair records and shared lines'
+# the drift's positions for writing (engine/drift.cpp)
+expect 'Drift::run(' 1 'drift'
 exit $status

@@ -50,7 +50,7 @@ void Drift::run(int thread, int team) {
     position[i] += dt * velocity[i];
     box.wrap(position[i], velocity[i]);
     const Vec3 r = position[i], u = velocity[i];
-    ok = ok && std::isfinite(r.x + r.y + r.z + u.x + u.y + u.z);
+    ok &= std::isfinite(r.x + r.y + r.z + u.x + u.y + u.z);  // no branch: & not &&
   };
   const auto me = static_cast<std::size_t>(thread), size = static_cast<std::size_t>(team);
   // Each thread drifts the particles it finishes in the force pass (PairRanges; those of the

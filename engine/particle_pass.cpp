@@ -102,7 +102,7 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
         p.velocity[i] += (half_kick / p.mass[i]) * f;
         p.omega[i] += (half_kick / p.inertia[i]) * t;
       }
-      thread_finite = thread_finite && std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
+      thread_finite &= std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
     }
   return thread_finite;
 }

@@ -343,6 +343,15 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   out.state.correlation.mean_square_sum() = r.get<double>();
   if (!r.done()) r.corrupt("trailing bytes");
   if (!(length > 0.0) || !(dt > 0.0) || step < 0) r.corrupt("clock or box out of range");
+  // Counters the run goes on incrementing: one near the int64 limit would overflow (the
+  // fuzzer's neighbour build count of 2^63 - 1). 2^62 is more than any run reaches (runs are
+  // limited to 10^12 steps: Simulation::validate).
+  constexpr std::int64_t kCounterMax = std::int64_t{1} << 62;
+  if (step > kCounterMax) r.corrupt("step count out of range");
+  if (builds < 0 || builds > kCounterMax) r.corrupt("neighbour build count out of range");
+  if (out.state.vtk_frames < 0 || out.state.vtk_frames > kCounterMax ||
+      out.state.render_frames < 0 || out.state.render_frames > kCounterMax)
+    r.corrupt("frame counters out of range");
   if (!std::isfinite(time) || !(build_time >= 0.0 && build_time <= time) ||
       out.state.correlation.sample_count() < 0)
     r.corrupt("clock or box out of range");

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -223,6 +224,56 @@ TEST_F(CheckpointFuzzRegression, MassOrInertiaThatTheRadiusDoesNotGiveIsRefused)
     ADD_FAILURE() << "accepted the fuzzer's checkpoint";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("has a mass or inertia"), std::string::npos) << e.what();
+  }
+}
+
+// checkpoint crash-5c2d3bfa (sixteenth session's CI fuzz run): a neighbour build count of
+// 2^63 - 1. The loader took it, and the first rebuild's ++builds overflowed (UBSan:
+// signed-integer-overflow in PairList::build). The loader now refuses counts the run would
+// overflow: the step and build counts, and the frame counters the run loop increments.
+TEST_F(CheckpointFuzzRegression, CountersTheRunWouldOverflowAreRefused) {
+  std::uint64_t len = 0;
+  std::memcpy(&len, good_.data() + kHeader, 8);
+  const std::size_t builds_at = kHeader + 8 + len + 4 * 8;  // after time, step, dt, build_time
+  std::int64_t builds = 0;
+  std::memcpy(&builds, good_.data() + builds_at, 8);
+  ASSERT_GE(builds, 1);  // the offset is right: the good file's count
+  ASSERT_LE(builds, 21);
+  for (std::int64_t bad :
+       {std::numeric_limits<std::int64_t>::max(), std::int64_t{-1}, (std::int64_t{1} << 62) + 1}) {
+    std::string file = good_;
+    std::memcpy(file.data() + builds_at, &bad, 8);
+    expect_refused(file, "neighbour build count out of range");
+  }
+  // The step count, the second scalar.
+  {
+    std::string file = good_;
+    const std::int64_t bad = std::numeric_limits<std::int64_t>::max();
+    std::memcpy(file.data() + kHeader + 8 + len + 8, &bad, 8);
+    expect_refused(file, "step count out of range");
+  }
+  // The frame counters lie before the velocity correlation's 8 bins: from the end, its mean
+  // square (8), sample count (4), counts and sums (8 + 64 each) and r_max (8).
+  const std::size_t render_frames_at = good_.size() - (8 + 4 + 2 * (8 + 64) + 8) - 8;
+  for (std::size_t at : {render_frames_at, render_frames_at - 8}) {
+    std::int64_t frames = -1;
+    std::memcpy(&frames, good_.data() + at, 8);
+    ASSERT_EQ(frames, 0);
+    std::string file = good_;
+    const std::int64_t bad = std::numeric_limits<std::int64_t>::max();
+    std::memcpy(file.data() + at, &bad, 8);
+    expect_refused(file, "frame counters out of range");
+  }
+  // The fuzzer's own input.
+  spit(dir_ / "crash.bin",
+       as_the_fuzzer_ran_it(slurp(fs::path(DENSA_SOURCE_DIR) /
+                                  "fuzz/corpus/checkpoint/crash-5c2d3bfa-build-count-overflow")));
+  try {
+    io::read_checkpoint(dir_ / "crash.bin");
+    ADD_FAILURE() << "accepted the fuzzer's checkpoint";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("neighbour build count out of range"), std::string::npos)
+        << e.what();
   }
 }
 

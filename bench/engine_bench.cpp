@@ -171,8 +171,8 @@ void BM_Drift(benchmark::State& state) {
   std::fill(p.torque.begin(), p.torque.end(), Vec3{});
   std::vector<Drift::ThreadResult> results(1);
   const PairRanges one_thread;  // no ranges: the drift of a thread alone, in store order
-  Drift drift(p, one_thread, sim.box(), sim.dt(), sim.params().shear.rate, results,
-              [](double) { return false; });
+  Drift drift(p, one_thread, sim.forces().size_classes(), sim.box(), sim.dt(),
+              sim.params().shear.rate, results, [](double) { return false; });
   for (auto _ : state) {
     drift.run(0, 1);
     benchmark::DoNotOptimize(results.data());

@@ -13,11 +13,12 @@ namespace {
 constexpr std::size_t kPositionsAhead = 8;
 }  // namespace
 
-Drift::Drift(ParticleStore& particles, const PairRanges& ranges, const LeesEdwardsBox& box,
-             double dt, double shear_rate, std::vector<ThreadResult>& results,
-             std::function<bool(double)> needs_rebuild)
+Drift::Drift(ParticleStore& particles, const PairRanges& ranges, const SizeClasses& classes,
+             const LeesEdwardsBox& box, double dt, double shear_rate,
+             std::vector<ThreadResult>& results, std::function<bool(double)> needs_rebuild)
     : p_(particles),
       ranges_(ranges),
+      classes_(classes),
       box_(box),
       half_(0.5 * dt),
       dt_(dt),
@@ -33,15 +34,18 @@ void Drift::run(int thread, int team) {
   Vec3* displacement = p_.displacement.data();
   const Vec3* force = p_.force.data();
   const Vec3* torque = p_.torque.data();
-  const double* mass = p_.mass.data();
-  const double* inertia = p_.inertia.data();
+  const std::int32_t* type = p_.type.data();
   const LeesEdwardsBox box = box_;
-  const double half = half_, dt = dt_, rate = rate_;
+  const double dt = dt_, rate = rate_;
+  // The kicks' factors dt/2m and dt/2I per size class (SizeClasses).
+  const double kick_of[2] = {half_ / classes_.mass[0], half_ / classes_.mass[1]};
+  const double spin_kick_of[2] = {half_ / classes_.inertia[0], half_ / classes_.inertia[1]};
   double disp2 = 0.0;
   bool ok = true;
   auto drift = [&](std::size_t i) __attribute__((always_inline)) {
-    velocity[i] += (half / mass[i]) * force[i];
-    omega[i] += (half / inertia[i]) * torque[i];
+    const int cls = type[i] & 1;
+    velocity[i] += kick_of[cls] * force[i];
+    omega[i] += spin_kick_of[cls] * torque[i];
     // Non-affine displacement (for the skin criterion): (u - rate y x) dt.
     Vec3 na = velocity[i];
     na.x -= rate * position[i].y;

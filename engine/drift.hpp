@@ -1,5 +1,6 @@
 // The opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"), for every particle:
-//   u += dt/2 F/m,  w += dt/2 T/I,  r += dt u  (wrapped through the Lees–Edwards box),
+//   u += dt/2 F/m,  w += dt/2 T/I,  r += dt u  (wrapped through the Lees–Edwards box; m and I
+//   of the particle's size class),
 // and the non-affine displacement (u - rate y x) dt that the skin criterion adds up. It runs on
 // each thread of the force pass's team before the pair pass (a ForceCompute::Opening), so that a
 // step opens one parallel region (Simulation::step).
@@ -12,6 +13,7 @@
 #include "engine/lees_edwards_box.hpp"
 #include "engine/pair_ranges.hpp"
 #include "engine/particle_store.hpp"
+#include "engine/size_classes.hpp"
 
 namespace densa::engine {
 
@@ -24,9 +26,10 @@ class Drift final : public ForceCompute::Opening {
     bool finite = true;
   };
   // needs_rebuild(max_disp2): whether the pair list must be rebuilt before the forces.
-  // `results` holds at least one entry per thread of the team.
-  Drift(ParticleStore& particles, const PairRanges& ranges, const LeesEdwardsBox& box, double dt,
-        double shear_rate, std::vector<ThreadResult>& results,
+  // `results` holds at least one entry per thread of the team. `classes`: the store's masses and
+  // moments of inertia per size class (ForceCompute::size_classes()).
+  Drift(ParticleStore& particles, const PairRanges& ranges, const SizeClasses& classes,
+        const LeesEdwardsBox& box, double dt, double shear_rate, std::vector<ThreadResult>& results,
         std::function<bool(double)> needs_rebuild);
 
   // Thread `thread` of `team` drifts the particles it finishes in the force pass (the pair
@@ -41,6 +44,7 @@ class Drift final : public ForceCompute::Opening {
  private:
   ParticleStore& p_;
   const PairRanges& ranges_;
+  const SizeClasses& classes_;
   const LeesEdwardsBox box_;
   const double half_, dt_, rate_;
   std::vector<ThreadResult>& results_;

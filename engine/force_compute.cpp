@@ -10,6 +10,7 @@
 #include "engine/errors.hpp"
 #include "engine/huge_pages.hpp"
 #include "engine/prefetch.hpp"
+#include "engine/size_classes.hpp"
 
 namespace densa::engine {
 
@@ -33,22 +34,13 @@ double ForceCompute::pair_load_imbalance() const {
 }
 
 void ForceCompute::refresh_constants(const ParticleStore& p) {
-  // One radius per size class (the bidisperse model of SPEC §1): the table depends on it.
-  double radius_of[2] = {0.0, 0.0};
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    double& a = radius_of[p.type[k] & 1];
-    if (a == 0.0) a = p.radius[k];
-    if (p.radius[k] != a)
-      throw InputError(
-          fmt::format("particles of size class {} have two radii ({} and {}): one radius per class",
-                      p.type[k] & 1, a, p.radius[k]));
-  }
+  // One radius, mass and inertia per size class (the bidisperse model of SPEC §1): the pair
+  // table depends on the radii, the passes over particles read all three per class.
+  classes_ = size_classes_of(p);
   for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b) {
-      const double ra = radius_of[a] > 0 ? radius_of[a] : 1.0;
-      const double rb = radius_of[b] > 0 ? radius_of[b] : 1.0;
-      constants_[a][b] = pair_constants(ra, rb, lubrication_, lubrication_on_);
-    }
+    for (int b = 0; b < 2; ++b)
+      constants_[a][b] =
+          pair_constants(classes_.radius[a], classes_.radius[b], lubrication_, lubrication_on_);
 }
 
 ContactForce ForceCompute::contact_forces(const ParticleStore& p, const PairList& pairs,

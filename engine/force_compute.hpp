@@ -24,6 +24,7 @@
 #include "engine/parameters.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/prefetch.hpp"
+#include "engine/size_classes.hpp"
 #include "engine/spin_barrier.hpp"
 
 namespace densa::engine {
@@ -73,6 +74,9 @@ class ForceCompute {
   ContactForce contact_forces(const ParticleStore& particles, const PairList& pairs,
                               const LeesEdwardsBox& box, std::size_t k) const;
   const ContactModel& contact_model() const { return contact_; }
+  // The store's size classes as of the last neighbour build (refreshed with the pair constants;
+  // an InputError there when a class holds two radii, masses or moments of inertia).
+  const SizeClasses& size_classes() const { return classes_; }
   const LubricationModel& lubrication_model() const { return lubrication_; }
   bool lubrication_enabled() const { return lubrication_on_; }
   PrefetchMode prefetch() const { return prefetch_; }
@@ -130,6 +134,7 @@ class ForceCompute {
   // Per particle: the pair forces and torques per unit radius added in the pair pass (zero
   // between evaluations: the particle pass takes and clears them).
   std::vector<PairSum> particle_sum_;
+  SizeClasses classes_;
   PairConstants constants_[2][2];  // by size class (type & 1) of i and j
   std::int64_t table_build_ = -1;
   void refresh_constants(const ParticleStore& particles);

@@ -45,6 +45,16 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
   const std::uint8_t* particle_cut = ranges_.particle_cuts();
   const std::uint32_t* records_start = ranges_.records_from();
   const bool prefetch_records = prefetch_records_;
+  // Per size class (SizeClasses): the radius, the drag coefficients and the kicks' factors.
+  const std::int32_t* type = p.type.data();
+  double radius_of[2], drag_of[2], rotational_drag_of[2], kick_of[2], spin_kick_of[2];
+  for (int c = 0; c < 2; ++c) {
+    radius_of[c] = classes_.radius[c];
+    drag_of[c] = drag_coefficient(classes_.radius[c]);
+    rotational_drag_of[c] = rotational_drag_coefficient(classes_.radius[c]);
+    kick_of[c] = half_kick / classes_.mass[c];
+    spin_kick_of[c] = half_kick / classes_.inertia[c];
+  }
   // Each thread finishes the particles its pair ranges list first, whose sums it holds.
   bool thread_finite = true;
   for (std::size_t range = me; range < ranges_.ranges(); range += team)
@@ -87,11 +97,11 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
         }
         t += s.torque_unit;
       }
-      const double a = p.radius[i];
-      t *= a;
+      const int cls = type[i] & 1;
+      t *= radius_of[cls];
       // Stokes drag F = 6 pi eta a (U(r) - u), T = 8 pi eta a^3 (Omega - w)  (SPEC §1 item 1)
-      f += drag_coefficient(a) * (box.flow_velocity(p.position[i]) - p.velocity[i]);
-      t += rotational_drag_coefficient(a) * (vorticity - p.omega[i]);
+      f += drag_of[cls] * (box.flow_velocity(p.position[i]) - p.velocity[i]);
+      t += rotational_drag_of[cls] * (vorticity - p.omega[i]);
       // Activity F_a e_i (SPEC §1 item 4)
       if (active_on && p.active[i]) f += fa * activity.run_direction(p.id[i], runs, p.tumble[i]);
       f += p.external_force[i];
@@ -99,8 +109,8 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
       p.torque[i] = t;
       // Closing half kick of velocity Verlet (SPEC §1 "Dynamics"), while f and t are at hand.
       if (half_kick > 0.0) {
-        p.velocity[i] += (half_kick / p.mass[i]) * f;
-        p.omega[i] += (half_kick / p.inertia[i]) * t;
+        p.velocity[i] += kick_of[cls] * f;
+        p.omega[i] += spin_kick_of[cls] * t;
       }
       thread_finite &= std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
     }

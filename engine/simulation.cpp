@@ -268,8 +268,8 @@ void Simulation::step() {
   // region, before the pair pass (engine/drift.hpp): one region per step.
   const auto threads = static_cast<std::size_t>(omp_get_max_threads());
   if (drift_result_.size() < threads) drift_result_.resize(threads);
-  Drift drift(p, forces_.pair_ranges(), box_, dt_, params_.shear.rate, drift_result_,
-              [this](double max_disp2) { return needs_rebuild(max_disp2); });
+  Drift drift(p, forces_.pair_ranges(), forces_.size_classes(), box_, dt_, params_.shear.rate,
+              drift_result_, [this](double max_disp2) { return needs_rebuild(max_disp2); });
 
   // Forces at t(n+1) and, in the same pass, the closing half kick u += dt/2 F/m.
   const double half = 0.5 * dt_;

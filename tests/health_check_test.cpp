@@ -48,19 +48,18 @@ TEST(HealthCheck, NonFiniteOneBodyForceNamesTheParticle) {
   }
 }
 
-// A velocity that is not a number after the half kick (here from the smallest denormal mass:
-// dt/2m is infinite, and infinity times a zero force component is NaN) stops the step before the
-// images, the cell list and the pair list see the position, and names the particle.
+// A velocity that is not a number after the half kick (here from an infinite force left from the
+// last evaluation: infinity times dt/2m) stops the step before the images, the cell list and the
+// pair list see the position, and names the particle.
 TEST(HealthCheck, NonFiniteMotionAfterTheDriftNamesTheParticle) {
   engine::Simulation sim = small_sheared_system(false);
   const std::size_t k = 23;
-  sim.particles().mass[k] = std::numeric_limits<double>::denorm_min();
-  sim.particles().force[k].z = 0.0;
+  sim.particles().force[k].x = std::numeric_limits<double>::infinity();
   const std::string id = std::to_string(sim.particles().id[k]);
   const std::string what = failure_of_next_step(sim);
   EXPECT_NE(what.find("non-finite motion at step 4"), std::string::npos) << what;
   EXPECT_NE(what.find("after the drift: particle " + id + " at ("), std::string::npos) << what;
-  EXPECT_NE(what.find("mass 4.94066e-324"), std::string::npos) << what;
+  EXPECT_NE(what.find("with velocity (inf,"), std::string::npos) << what;
 }
 
 // A NaN in a pair's force (a NaN spin, through the lubrication shear): with the detail the pair

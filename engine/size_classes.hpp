@@ -1,0 +1,24 @@
+// The two size classes of the bidisperse model (SPEC §1): one radius, mass and moment of inertia
+// per class (type & 1), taken from the store. The passes over particles read these few values
+// instead of three per-particle arrays: 24 bytes less per particle in the per-particle pass and
+// 16 in the drift, which is what a step over a store larger than the caches waits for
+// (docs/performance.md, seventeenth session).
+#pragma once
+
+#include "engine/particle_store.hpp"
+
+namespace densa::engine {
+
+struct SizeClasses {
+  double radius[2] = {1.0, 1.0};
+  double mass[2] = {1.0, 1.0};
+  double inertia[2] = {1.0, 1.0};
+  bool present[2] = {false, false};
+};
+
+// The store's classes. Throws InputError when a class holds two radii, two masses or two
+// moments of inertia (naming the class, the quantity and both values): the engine keeps one of
+// each per class. A class with no particle keeps radius, mass and inertia 1.
+SizeClasses size_classes_of(const ParticleStore& particles);
+
+}  // namespace densa::engine

@@ -59,7 +59,8 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
   // The pair's share of its particles' sums (force on i, torque per unit radius: T_i = a_i tu,
   // T_j = a_j tu, SPEC §1 torques): into the per-particle sums, in pair order; as the pair's
   // record on a detail step, and when it lies beyond a cut particle's home range.
-  auto deposit = [&](std::size_t k, std::uint32_t i, std::uint32_t j, const PairSum& s) {
+  auto deposit = [&](std::size_t k, std::uint32_t i, std::uint32_t j, const PairSum& s)
+      __attribute__((always_inline)) {
     if constexpr (kDetail) {
       out_sum[k] = s;
     } else {
@@ -77,16 +78,20 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
   };
   // Apart: zero forces and the state; a spring left from an earlier contact is erased. A zero
   // changes no sum (a sum that starts at +0 is never -0), so only records get it.
-  auto apart = [&](std::size_t k) {
+  auto apart = [&](std::size_t k) __attribute__((always_inline)) {
     if (kDetail || (cuts && cuts[k])) out_sum[k] = PairSum{};
     out_state[k] = kPairApart;
     if constexpr (kDetail) out_hydro[k] = Vec3{};
     Vec3& xi = history[k];
     if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0) xi = Vec3{};
   };
-  // A pair in range, from its image r (|r| = d, 1/d) and its lubrication resistances.
+  // A pair in range, from its image r (|r| = d, 1/d) and its lubrication resistances. Every
+  // lambda of the pass is inlined by force: GCC had made this one a function of its own, called
+  // for every pair in range with nine arguments, and the call took 0.10-0.13 of the pair pass's
+  // time (docs/performance.md, seventeenth session; tests/prefetch_emitted_test.sh checks).
   auto interact = [&](std::size_t k, const PairConstants& c, const Vec3& r, double d, double inv_d,
-                      int y_image, bool lub_on, double xa, double ya) {
+                      int y_image, bool lub_on, double xa, double ya)
+      __attribute__((always_inline)) {
     const std::uint32_t i = first[k], j = second[k];
     const PairGeometry g = pair_geometry(r, d, inv_d, c);
     const Vec3 du_lin = box.velocity_difference(velocity[i], velocity[j], y_image);

@@ -1,5 +1,5 @@
 #!/bin/sh
-# The force pass's software prefetches are in the object code. GCC treats __builtin_prefetch as
+# The force pass's software prefetches are in the object code, and its per-pair code is inlined. GCC treats __builtin_prefetch as
 # free of side effects and may delete a call to a helper made only of them (engine/prefetch.hpp);
 # for many sessions the batched pair loop's prefetches were not in the binary, and no test saw it.
 # usage: prefetch_emitted_test.sh OBJDUMP FILE   (FILE: the engine library or the densa binary)
@@ -39,4 +39,17 @@ expect 'ForceCompute::pair_pass<false, false>(' 6 'contact-only loop'
 expect 'ForceCompute::particle_pass(' 8 'pair records and shared lines'
 # the drift's positions for writing (engine/drift.cpp)
 expect 'Drift::run(' 1 'drift'
+# The pair pass's per-pair lambdas are inlined into it: an out-of-line one is a function of its
+# own in the listing (GCC had made `interact` one, called for every pair in range: 0.10-0.13 of
+# the pair pass's time, docs/performance.md, seventeenth session).
+outlined=$(printf '%s\n' "$listing" |
+  grep -c '^[0-9a-f]* <densa::engine::ForceCompute::pair_pass<.*{lambda' || true)
+if [ "$outlined" -ne 0 ]; then
+  echo "FAIL: $outlined lambdas of ForceCompute::pair_pass are functions of their own:"
+  printf '%s\n' "$listing" | grep '^[0-9a-f]* <densa::engine::ForceCompute::pair_pass<.*{lambda' |
+    cut -c1-200
+  status=1
+else
+  echo "ok: the pair pass's lambdas are inlined"
+fi
 exit $status

@@ -26,6 +26,9 @@ struct ParticleStore {
   std::vector<Vec3> torque;          // total torque of the last evaluation
   std::vector<Vec3> displacement;    // sum of u dt since the last neighbour build
   std::vector<Vec3> external_force;  // constant body force (0 by default; tests, probes)
+  // One radius, mass and moment of inertia per size class (`type`): the force pass takes them
+  // per class at each neighbour build (engine/size_classes.hpp); Simulation::refresh() after a
+  // change.
   std::vector<double> radius;
   std::vector<double> mass;
   std::vector<double> inertia;

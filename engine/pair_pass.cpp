@@ -14,8 +14,11 @@
 namespace densa::engine {
 
 // Pairs per batch of the pair loop: enough independent square roots, divisions and logarithms
-// to hide their latency, few enough for the batch's scratch arrays to stay in registers and L1.
-constexpr std::size_t kPairBatch = 16;
+// to hide their latency, and partners asked for at stage 1 to hide theirs; few enough for the
+// batch's scratch arrays (2.5 KB at 32) to stay in L1. With the force stage inlined, 32 against
+// 16: the pair pass 0.96-0.99 of its time at N = 10^4-10^6, the same at 10^3; 8 was 1.05, 64
+// 0.98 at 10^5 (docs/performance.md, seventeenth session).
+constexpr std::size_t kPairBatch = 32;
 // How many pairs ahead the contact-only loop and the far segments of the lubrication loop ask
 // for the second particle's gathered fields (the batches of near pairs ask for theirs at their
 // first stage: prefetch_partner_motion), and whether the pair loops prefetch: once those fields

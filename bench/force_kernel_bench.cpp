@@ -36,7 +36,7 @@ namespace {
 
 namespace eng = densa::engine;
 
-constexpr std::size_t kBatch = 16;     // the pair pass's batch (engine/pair_pass.cpp)
+constexpr std::size_t kBatch = 32;     // the pair pass's batch (engine/pair_pass.cpp)
 constexpr std::size_t kWindow = 5000;  // listed pairs per benchmark (those of N = 10^3)
 
 // The benchmarked system's pairs, and what each stage of the pass computes for them.
@@ -141,7 +141,7 @@ void BM_PairImages(benchmark::State& state) {
 }
 BENCHMARK(BM_PairImages)->Apply(sizes);
 
-// Stage 2: d, 1/d and the lubrication resistances X_A, Y_A of a batch of 16 pairs, with the
+// Stage 2: d, 1/d and the lubrication resistances X_A, Y_A of a batch of 32 pairs, with the
 // batch's logarithms two at a time, as the pass does.
 void BM_PairResistances(benchmark::State& state) {
   const PairSamples& s = samples(state);

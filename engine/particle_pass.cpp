@@ -16,6 +16,9 @@ namespace {
 // 7 MB of records, where it was neutral, and 10^5, 24 MB, where the pass took 0.70 of its
 // time; 0.72-0.76 at 10^6; +20 % at 10^4, where the records are still in a cache).
 constexpr std::size_t kRecordPrefetchAhead = 4;
+// How many particles ahead the per-particle pass asks for its own fields once they are beyond
+// L2 (prefetch_particle_lines).
+constexpr std::size_t kFieldsAhead = 8;
 
 // How many particles ahead the per-particle pass asks for the records another thread wrote: a
 // line from the other core takes 250-270 ns here, some 20 particles of the pass (fourteenth
@@ -45,6 +48,7 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
   const std::uint8_t* particle_cut = ranges_.particle_cuts();
   const std::uint32_t* records_start = ranges_.records_from();
   const bool prefetch_records = prefetch_records_;
+  const bool prefetch_streams = prefetch_streams_;
   // Per size class (SizeClasses): the radius, the drag coefficients and the kicks' factors.
   const std::int32_t* type = p.type.data();
   double radius_of[2], drag_of[2], rotational_drag_of[2], kick_of[2], spin_kick_of[2];
@@ -61,6 +65,11 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
     for (std::size_t i = ranges_.particle_begin(range), end = ranges_.particle_end(range); i < end;
          ++i) {
       Vec3 f{}, t{};
+      if (prefetch_streams && i + kFieldsAhead < n) {
+        const std::size_t ahead = i + kFieldsAhead;
+        prefetch_particle_lines(ahead, particle_sum, p.velocity.data(), p.omega.data(),
+                                p.position.data(), active_on ? &p.tumble[ahead] : nullptr);
+      }
       std::uint32_t records_from = start[i + 1];  // no records
       if (detail) {
         records_from = start[i];

@@ -110,6 +110,24 @@ __attribute__((always_inline)) inline void prefetch_shared_lines(std::size_t i,
   prefetch_sum_for_write(&sums[i]);
 }
 
+// The lines of particle i that the per-particle pass reads in order beyond the pair sums' own
+// stream: its sum (both lines), velocity, spin and position, and its run-and-tumble clock when
+// the activity is on (whether or not i is active: a test of i's flag here is a branch that
+// mispredicts, and made the pass slower, not faster). In store order, yet the hardware prefetcher
+// leaves their loads waiting once they are beyond L2: with a dozen streams, the clock's read by 30
+// % of the particles only, the sums just written by the pair pass (eighteenth session, N = 10^5:
+// the clock's phase and the sum were the pass's hottest loads; 8 particles ahead, the pass took
+// 0.85-0.9 of its time at 10^5-10^6; 16 ahead gained nothing).
+__attribute__((always_inline)) inline void prefetch_particle_lines(
+    std::size_t i, const PairSum* sums, const Vec3* velocity, const Vec3* omega,
+    const Vec3* position, const void* tumble_clock) {
+  prefetch_sum(&sums[i]);
+  prefetch_line(&velocity[i]);
+  prefetch_line(&omega[i]);
+  prefetch_line(&position[i]);
+  if (tumble_clock) prefetch_line(tumble_clock);
+}
+
 // The per-particle pass's reads of the pair records in incidence entries [from, to): both cache
 // lines of each 48-byte record (two of three records straddle a line). The records of the pairs
 // where i is second were written one x-layer of cells earlier, megabytes back at N >= 10^5.

@@ -156,16 +156,20 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
       // Pairs kb .. kb + m (m <= kPairBatch), in three stages.
       auto batch = [&](std::size_t kb, std::size_t m) __attribute__((always_inline)) {
         // 1. images and squared distances; and the partners' lines that stage 3 reads are
-        // asked for, which stages 1 and 2 then hide, with the positions of the next batch's
-        // partners (eighteenth session: the loads of the partner positions had been the pass's
-        // hottest instructions at N = 10^5; 32 pairs ahead, not 64 or 128, made the step 1.02-1.04
-        // times as fast at 10^5-10^6)
+        // asked for, which stages 1 and 2 then hide, with the positions and types of the next
+        // batch's partners (eighteenth session: their loads had become the pass's hottest
+        // instructions at N = 10^5; the positions 32 pairs ahead, not 64 or 128, made the step
+        // 1.02-1.04 times as fast at 10^5-10^6, the types 1.03 more at 10^5)
         for (std::size_t q = 0; q < m; ++q) {
           const std::uint32_t i = first[kb + q], j = second[kb + q];
           if (prefetch_partners) {
             prefetch_partner_motion(j, velocity, omega, sums_out);
-            // the next batch's partner positions, which its stage 1 reads first thing
-            if (kb + q + kPairBatch < k_end) prefetch_line(&position[second[kb + q + kPairBatch]]);
+            // what the next batch's stage 1 reads of its partners
+            if (kb + q + kPairBatch < k_end) {
+              const std::uint32_t next = second[kb + q + kPairBatch];
+              prefetch_line(&position[next]);
+              prefetch_line(&type[next]);
+            }
           }
           cls[q] = 2 * (type[i] & 1) + (type[j] & 1);
           const PairImage img = box.minimum_image(position[i], position[j]);

@@ -63,8 +63,9 @@ void print_end_summary(std::ostream& log, const io::RunTimings& t, const nlohman
   if (t.pair_shares.size() > 1)
     log << fmt::format("Pair list split between threads: {:.3f} (rebalanced {} times)\n",
                        fmt::join(t.pair_shares, " / "), t.pair_rebalances);
-  log << fmt::format("Prefetch ({}): partners {}, pair records {}\n", t.prefetch,
-                     t.prefetch_partners ? "on" : "off", t.prefetch_records ? "on" : "off");
+  log << fmt::format("Prefetch ({}): partners and particle fields {}, pair records {}\n",
+                     t.prefetch, t.prefetch_partners ? "on" : "off",
+                     t.prefetch_records ? "on" : "off");
   log << "Section  |   time (s) |  %total\n";
   const std::pair<const char*, double> rows[] = {
       {"Neigh", k.neighbor},  {"Pair", k.pair},     {"Reduce", k.reduce},

@@ -91,7 +91,8 @@ TEST(Cli, ShortRunWritesThermoSummaryAndCheckpoint) {
                            " --threads 2 --set run.prefetch=on");
   ASSERT_EQ(r.code, 0) << r.output;
   // The end-of-run table says what the force pass prefetched.
-  EXPECT_NE(r.output.find("Prefetch (on): partners on, pair records on"), std::string::npos)
+  EXPECT_NE(r.output.find("Prefetch (on): partners and particle fields on, pair records on"),
+            std::string::npos)
       << r.output;
   for (const char* f : {"thermo.csv", "summary.json", "checkpoint.bin", "config.toml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;

@@ -28,15 +28,17 @@ expect() {
   fi
 }
 # lubrication: far segments 64 pairs ahead (position, velocity, spin, type, both sum lines) and
-# each batch's velocity, spin and sum lines at its first stage
-expect 'ForceCompute::pair_pass<true, false>(' 10 'far segments and batches'
+# each batch's velocity, spin and sum lines at its first stage, with the next batch's partner
+# positions and types (eighteenth session: 14 and 8 before those)
+expect 'ForceCompute::pair_pass<true, false>(' 16 'far segments and batches'
 # the same on a detail step, without the sums
-expect 'ForceCompute::pair_pass<true, true>(' 6 'far segments and batches, detail'
+expect 'ForceCompute::pair_pass<true, true>(' 10 'far segments and batches, detail'
 # contact only, one pair at a time
 expect 'ForceCompute::pair_pass<false, false>(' 6 'contact-only loop'
-# the particle pass's pair records (observed steps, and the cut particles' remote records), and
-# in a team the velocity, spin and both sum lines for writing (prefetch_shared_lines)
-expect 'ForceCompute::particle_pass(' 8 'pair records and shared lines'
+# the particle pass's pair records (observed steps, and the cut particles' remote records), in
+# a team the velocity, spin and both sum lines for writing (prefetch_shared_lines), and its own
+# fields 8 particles ahead (prefetch_particle_lines; eighteenth session: 8 before those)
+expect 'ForceCompute::particle_pass(' 12 'pair records, shared lines and own fields'
 # the drift's positions for writing (engine/drift.cpp)
 expect 'Drift::run(' 1 'drift'
 # The pair pass's per-pair lambdas are inlined into it: an out-of-line one is a function of its

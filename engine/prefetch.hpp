@@ -113,11 +113,12 @@ __attribute__((always_inline)) inline void prefetch_shared_lines(std::size_t i,
 // The lines of particle i that the per-particle pass reads in order beyond the pair sums' own
 // stream: its sum (both lines), velocity, spin and position, and its run-and-tumble clock when
 // the activity is on (whether or not i is active: a test of i's flag here is a branch that
-// mispredicts, and made the pass slower, not faster). In store order, yet the hardware prefetcher
-// leaves their loads waiting once they are beyond L2: with a dozen streams, the clock's read by 30
-// % of the particles only, the sums just written by the pair pass (eighteenth session, N = 10^5:
-// the clock's phase and the sum were the pass's hottest loads; 8 particles ahead, the pass took
-// 0.85-0.9 of its time at 10^5-10^6; 16 ahead gained nothing).
+// mispredicts, and it made the pass slower, not faster). They are read in store order, yet
+// once they are beyond L2 the hardware prefetcher leaves their loads waiting: a dozen streams,
+// the clocks read for the active 30 % of the particles only, the sums just written by the pair
+// pass (eighteenth session, N = 10^5: the clock's phase and the sum were the pass's hottest
+// loads; asked for 8 particles ahead, the pass took 0.83-0.93 of its time at 10^5-10^6 on 1
+// and 2 threads; 16 ahead gained nothing).
 __attribute__((always_inline)) inline void prefetch_particle_lines(
     std::size_t i, const PairSum* sums, const Vec3* velocity, const Vec3* omega,
     const Vec3* position, const void* tumble_clock) {

@@ -118,7 +118,7 @@ __attribute__((always_inline)) inline void prefetch_shared_lines(std::size_t i,
 // the clocks read for the active 30 % of the particles only, the sums just written by the pair
 // pass (eighteenth session, N = 10^5: the clock's phase and the sum were the pass's hottest
 // loads; asked for 8 particles ahead, the pass took 0.83-0.93 of its time at 10^5-10^6 on 1
-// and 2 threads; 16 ahead gained nothing).
+// and 2 threads; 4 or 16 ahead, it took 1.02-1.09 times as long as 8 ahead).
 __attribute__((always_inline)) inline void prefetch_particle_lines(
     std::size_t i, const PairSum* sums, const Vec3* velocity, const Vec3* omega,
     const Vec3* position, const void* tumble_clock) {

@@ -103,7 +103,6 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
   if (particle_sum_.size() != n) assign_on_huge_pages(particle_sum_, n, PairSum{});
   prefetch_partners_ = prefetch_ == PrefetchMode::on ||
                        (prefetch_ == PrefetchMode::automatic && gathers_exceed_l2(n));
-  prefetch_streams_ = prefetch_partners_;
   prefetch_records_ = prefetch_ == PrefetchMode::on ||
                       (prefetch_ == PrefetchMode::automatic && records_exceed_caches(pairs.size()));
   double max_overlap = 0.0;

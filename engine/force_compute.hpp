@@ -129,7 +129,7 @@ class ForceCompute {
   PrefetchMode prefetch_ = PrefetchMode::automatic;
   // By size (prefetch_): the pair loop's partners and the per-particle pass's own fields, once
   // the per-particle fields overflow L2; the pair records, once they overflow 16 L2s.
-  bool prefetch_partners_ = false, prefetch_streams_ = false, prefetch_records_ = false;
+  bool prefetch_partners_ = false, prefetch_records_ = false;
   double viscosity_ = 0.1;
   PairForces pair_forces_;
   PairRanges ranges_;

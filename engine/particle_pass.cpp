@@ -48,7 +48,13 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
   const std::uint8_t* particle_cut = ranges_.particle_cuts();
   const std::uint32_t* records_start = ranges_.records_from();
   const bool prefetch_records = prefetch_records_;
-  const bool prefetch_streams = prefetch_streams_;
+  // The pass's own fields are asked for at the size where the pair pass asks for the
+  // partners' (prefetch_partners_: the per-particle fields overflow L2).
+  const bool prefetch_fields = prefetch_partners_;
+  const Vec3* velocity = p.velocity.data();
+  const Vec3* omega = p.omega.data();
+  const Vec3* position = p.position.data();
+  const TumbleClock* tumble = p.tumble.data();
   // Per size class (SizeClasses): the radius, the drag coefficients and the kicks' factors.
   const std::int32_t* type = p.type.data();
   double radius_of[2], drag_of[2], rotational_drag_of[2], kick_of[2], spin_kick_of[2];
@@ -65,10 +71,10 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
     for (std::size_t i = ranges_.particle_begin(range), end = ranges_.particle_end(range); i < end;
          ++i) {
       Vec3 f{}, t{};
-      if (prefetch_streams && i + kFieldsAhead < n) {
+      if (prefetch_fields && i + kFieldsAhead < n) {
         const std::size_t ahead = i + kFieldsAhead;
-        prefetch_particle_lines(ahead, particle_sum, p.velocity.data(), p.omega.data(),
-                                p.position.data(), active_on ? &p.tumble[ahead] : nullptr);
+        prefetch_particle_lines(ahead, particle_sum, velocity, omega, position,
+                                active_on ? &tumble[ahead] : nullptr);
       }
       std::uint32_t records_from = start[i + 1];  // no records
       if (detail) {
@@ -92,8 +98,7 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
         // holds (the particles near the seams of the pair list), unless they are asked for
         // first, for writing.
         if (particle_cut && i + kSharedLinesAhead < n)
-          prefetch_shared_lines(i + kSharedLinesAhead, p.velocity.data(), p.omega.data(),
-                                particle_sum);
+          prefetch_shared_lines(i + kSharedLinesAhead, velocity, omega, particle_sum);
       }
       // Then the records, in pair order: the same sum.
       for (std::uint32_t e = records_from; e < start[i + 1]; ++e) {

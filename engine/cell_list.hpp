@@ -29,10 +29,22 @@ class CellList {
   // Calls fn(j) for every particle j in the 27 cells around i (Lees–Edwards aware); each
   // candidate appears once. The caller checks the distance with the box's minimum image.
   template <class Fn>
-  void for_each_candidate(const Vec3& ri, const LeesEdwardsBox& box, Fn&& fn) const;
+  void for_each_candidate(const Vec3& ri, const LeesEdwardsBox& box, Fn&& fn) const {
+    for_each_candidate(
+        ri, box, [](std::uint32_t, std::uint32_t) { return true; }, fn);
+  }
+  // The same, skipping each cell for which visit_cell(lowest, highest) is false: a cell holds
+  // its particles in increasing index order, so those two bound every index in it (the caller
+  // skips a cell none of whose particles it would take; the candidates come in the same order).
+  template <class VisitCell, class Fn>
+  void for_each_candidate(const Vec3& ri, const LeesEdwardsBox& box, VisitCell&& visit_cell,
+                          Fn&& fn) const;
 
  private:
   int wrap_index(int c) const { return ((c % nc_) + nc_) % nc_; }
+  // c in [-nc_, 2 nc_), as a neighbour's coordinate is: no division (two of them for each of the
+  // 27 cells were 18 % of a neighbour search, nineteenth session).
+  int wrap_near(int c) const { return c < 0 ? c + nc_ : (c >= nc_ ? c - nc_ : c); }
   int coord(double x) const;
 
   int nc_ = 0;
@@ -51,14 +63,16 @@ inline std::uint32_t CellList::cell_of(const Vec3& r) const {
   return static_cast<std::uint32_t>((coord(r.x) * nc_ + coord(r.y)) * nc_ + coord(r.z));
 }
 
-template <class Fn>
-void CellList::for_each_candidate(const Vec3& ri, const LeesEdwardsBox& box, Fn&& fn) const {
+template <class VisitCell, class Fn>
+void CellList::for_each_candidate(const Vec3& ri, const LeesEdwardsBox& box, VisitCell&& visit_cell,
+                                  Fn&& fn) const {
   if (brute_force()) {
     for (std::uint32_t j : sorted_) fn(j);
     return;
   }
   const int cy = static_cast<int>(std::floor(ri.y / cell_size_));
   const int cz = coord(ri.z);
+  const int nz[3] = {wrap_near(cz - 1), cz, wrap_near(cz + 1)};
   for (int dy = -1; dy <= 1; ++dy) {
     int ny = cy + dy;
     // Row below the box bottom holds images displaced by -offset: their x near ri.x + offset.
@@ -69,13 +83,15 @@ void CellList::for_each_candidate(const Vec3& ri, const LeesEdwardsBox& box, Fn&
       xs -= box.offset();
     }
     ny = wrap_index(ny);
-    const int cx = static_cast<int>(std::floor(xs / cell_size_));
+    const int cx = wrap_index(static_cast<int>(std::floor(xs / cell_size_)));
     for (int dx = -1; dx <= 1; ++dx) {
-      const int nx = wrap_index(cx + dx);
-      for (int dz = -1; dz <= 1; ++dz) {
-        const int nz = wrap_index(cz + dz);
-        const std::size_t c = static_cast<std::size_t>((nx * nc_ + ny) * nc_ + nz);
-        for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) fn(sorted_[k]);
+      const int nx = wrap_near(cx + dx);
+      const std::size_t row = static_cast<std::size_t>((nx * nc_ + ny) * nc_);
+      for (int z : nz) {
+        const std::size_t c = row + static_cast<std::size_t>(z);
+        const std::uint32_t from = start_[c], to = start_[c + 1];
+        if (from == to || !visit_cell(sorted_[from], sorted_[to - 1])) continue;
+        for (std::uint32_t k = from; k < to; ++k) fn(sorted_[k]);
       }
     }
   }

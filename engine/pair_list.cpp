@@ -26,9 +26,10 @@ std::uint64_t next_revision() {
 // slowest axis (first cells with last cells) go to the particle in the last cells. With the
 // list cut into per-thread ranges, each cut then takes one boundary's pairs, not both
 // (docs/performance.md: the second thread summed every cut particle).
+// (Bitwise, not short-circuit: the search takes it without a branch.)
 bool lists_pair(std::size_t i, std::size_t j, std::size_t n) {
   const std::size_t ahead = j >= i ? j - i : j + n - i, behind = n - ahead;  // (j - i) mod n
-  return ahead != 0 && (ahead < behind || (ahead == behind && i < j));
+  return (ahead != 0) & ((ahead < behind) | ((ahead == behind) & (i < j)));
 }
 
 // The pair {a, b} of store places, whichever comes first.
@@ -58,18 +59,37 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   const double search = cutoff.list_distance(max_radius, max_radius);
   cells_.build(p.position, box, search);
 
-  // emit(j, near): near when within interaction range now (the list distance without the skin).
-  auto visit = [&](std::size_t i, auto&& emit) {
+  // The pairs that i lists, appended to `out` in the order of the candidates (the 27 cells
+  // around i); each carries kNear when within interaction range now (the list distance without
+  // the skin). The candidates are gathered first and then tested without a branch: "listed" and
+  // "in range" were branches the predictor could not learn (nineteenth session).
+  constexpr std::uint32_t kNear = 0x80000000u;
+  auto visit = [&](std::size_t i, std::vector<std::uint32_t>& candidates,
+                   std::vector<std::uint32_t>& out) {
     const Vec3 ri = p.position[i];
     const double ai = p.radius[i];
-    cells_.for_each_candidate(ri, box, [&](std::uint32_t j) {
-      if (!lists_pair(i, j, n)) return;
+    // A cell whose particles (indices lowest .. highest) all lie behind i, cyclically, holds no
+    // pair that i lists (lists_pair): with the store in cell order, about half the 27 cells.
+    // Skipping them leaves the list as it was (nineteenth session).
+    auto may_list = [&](std::uint32_t lowest, std::uint32_t highest) {
+      const std::size_t ahead = lowest >= i ? lowest - i : lowest + n - i;  // (lowest - i) mod n
+      return !(2 * ahead > n && ahead + (highest - lowest) <= n);
+    };
+    candidates.clear();
+    cells_.for_each_candidate(ri, box, may_list, [&](std::uint32_t j) { candidates.push_back(j); });
+    const std::size_t m = candidates.size(), at = out.size();
+    out.resize(at + m);
+    std::uint32_t* kept = out.data() + at;
+    std::size_t count = 0;
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::uint32_t j = candidates[q];
       const double rc = cutoff.list_distance(ai, p.radius[j]);
       const double reach = rc - cutoff.skin;
-      const Vec3 d = box.minimum_image(ri, p.position[j]).r;
-      const double d2 = norm2(d);
-      if (d2 < rc * rc) emit(j, d2 < reach * reach);
-    });
+      const double d2 = norm2(box.minimum_image(ri, p.position[j]).r);
+      kept[count] = j | (static_cast<std::uint32_t>(d2 < reach * reach) << 31);
+      count += static_cast<std::size_t>(lists_pair(i, j, n) & (d2 < rc * rc));
+    }
+    out.resize(at + count);
   };
 
   // One search: each thread keeps the partners of a contiguous chunk of particles (the flag bit
@@ -77,7 +97,6 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   // block, the block's near pairs in particle order, then its far ones), the chunks are copied
   // there. The list is the same whatever the chunks. (Searching the cells twice, once to count
   // and once to fill, took 40-60 % longer.)
-  constexpr std::uint32_t kNear = 0x80000000u;
   count_.assign(n, 0);
   far_count_.assign(n, 0);
   std::vector<std::vector<std::uint32_t>> found(static_cast<std::size_t>(omp_get_max_threads()));
@@ -90,14 +109,15 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
 #pragma omp single
     chunks = team;
     try {
+      std::vector<std::uint32_t> candidates;
+      std::vector<std::uint32_t>& out = found[me];
       for (std::size_t i = n * me / team; i < n * (me + 1) / team; ++i) {
-        std::uint32_t near = 0, far = 0;
-        visit(i, [&](std::uint32_t j, bool is_near) {
-          ++(is_near ? near : far);
-          found[me].push_back(is_near ? (j | kNear) : j);
-        });
+        const std::size_t from = out.size();
+        visit(i, candidates, out);
+        std::uint32_t near = 0;
+        for (std::size_t k = from; k < out.size(); ++k) near += out[k] >> 31;
         count_[i] = near;
-        far_count_[i] = far;
+        far_count_[i] = static_cast<std::uint32_t>(out.size() - from) - near;
       }
     } catch (...) {
 #pragma omp critical(densa_pair_list_failure)

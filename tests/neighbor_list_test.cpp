@@ -62,6 +62,42 @@ TEST(NeighborList, MatchesBruteForceAtAnyOffsetWithOneAndTwoThreads) {
   }
 }
 
+// The store in cell order, as the step loop keeps it (Simulation::spatial_sort): then about
+// half the 27 cells around a particle hold only particles behind it, which the search skips
+// (CellList::for_each_candidate's visit_cell). No pair may be lost with them, at any offset,
+// in a box of 7 cells per side, nor with the store's order partly worn (a few particles moved).
+TEST(NeighborList, SkippingCellsBehindTheParticleLosesNoPairInACellSortedStore) {
+  const double L = 26.0;
+  auto store = random_bidisperse_store(1500, L, 7);
+  const engine::PairCutoff cutoff{0.5, 0.2};
+  engine::CellList cells;
+  cells.build(store.position, engine::LeesEdwardsBox(L, 0.0), cutoff.list_distance(1.4, 1.4));
+  ASSERT_EQ(cells.cells_per_side(), 7);
+  store.permute(cells.sorted());
+  for (int worn : {0, 1}) {
+    if (worn) {  // the store's order wears out under shear: some particles leave their cells
+      std::mt19937_64 rng(3);
+      std::uniform_real_distribution<double> u(0, L);
+      for (std::size_t k = 0; k < store.size(); k += 17)
+        store.position[k] = {u(rng), u(rng), u(rng)};
+    }
+    for (double strain : {0.0, 0.21, 0.5}) {
+      engine::LeesEdwardsBox box(L, 1e-3);
+      box.set_strain(strain);
+      const auto expect = brute_force_pairs(store, box, cutoff);
+      engine::PairList list;
+      list.build(store, box, cutoff, 1.4);
+      std::set<std::pair<std::int64_t, std::int64_t>> got;
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        const auto a = store.id[list.first()[k]], b = store.id[list.second()[k]];
+        EXPECT_TRUE(got.insert({std::min(a, b), std::max(a, b)}).second) << "duplicate pair";
+      }
+      EXPECT_EQ(got, expect) << "strain " << strain << " worn " << worn;
+      EXPECT_GT(got.size(), 1000u);
+    }
+  }
+}
+
 // The build searches in one chunk of particles per thread and copies the chunks into the block
 // layout; 3 threads cut 1000 particles inside blocks of 256. The list must be the same, pair for
 // pair, whatever the chunks: the run's bits depend on its order.

@@ -8,6 +8,7 @@
 
 #include <omp.h>
 
+#include "engine/counting_sort.hpp"
 #include "engine/huge_pages.hpp"
 
 namespace densa::engine {
@@ -46,14 +47,32 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   // pairs are the places the search finds). The new list asks for its keys block by block, in
   // particle order, so its lookups stay near each other in the sorted keys (keyed by ids they
   // were random). The spring belongs to (first, second): stored oriented by place order.
-  std::vector<std::pair<std::uint64_t, Vec3>> carried;
-  for (std::size_t k = 0; k < i_.size(); ++k) {
-    const Vec3& xi = history_[k];
-    if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0)
-      carried.emplace_back(pair_key(i_[k], j_[k]), i_[k] > j_[k] ? -xi : xi);
+  // Each thread takes the springs of a share of the old pairs and sorts them; the sorted shares
+  // are merged (the keys are unique: the same result for any number of threads).
+  using Carried = std::pair<std::uint64_t, Vec3>;
+  auto by_key = [](const Carried& a, const Carried& b) { return a.first < b.first; };
+  const std::size_t old_pairs = i_.size();
+  std::vector<std::vector<Carried>> carried_by(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel if (opens_team(old_pairs))
+  {
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    const auto me = static_cast<std::size_t>(omp_get_thread_num());
+    std::vector<Carried>& mine = carried_by[me];
+    for (std::size_t k = old_pairs * me / team; k < old_pairs * (me + 1) / team; ++k) {
+      const Vec3& xi = history_[k];
+      if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0)
+        mine.emplace_back(pair_key(i_[k], j_[k]), i_[k] > j_[k] ? -xi : xi);
+    }
+    std::sort(mine.begin(), mine.end(), by_key);
   }
-  std::sort(carried.begin(), carried.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Carried> carried = std::move(carried_by[0]);
+  for (std::size_t t = 1; t < carried_by.size(); ++t) {
+    if (carried_by[t].empty()) continue;
+    std::vector<Carried> merged(carried.size() + carried_by[t].size());
+    std::merge(carried.begin(), carried.end(), carried_by[t].begin(), carried_by[t].end(),
+               merged.begin(), by_key);
+    carried = std::move(merged);
+  }
 
   const std::size_t n = p.size();
   const double search = cutoff.list_distance(max_radius, max_radius);
@@ -97,9 +116,14 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   // block, the block's near pairs in particle order, then its far ones), the chunks are copied
   // there. The list is the same whatever the chunks. (Searching the cells twice, once to count
   // and once to fill, took 40-60 % longer.)
-  count_.assign(n, 0);
-  far_count_.assign(n, 0);
-  std::vector<std::vector<std::uint32_t>> found(static_cast<std::size_t>(omp_get_max_threads()));
+  // (every particle's counts are written by the search)
+  resize_on_huge_pages(count_, n);
+  resize_on_huge_pages(far_count_, n);
+  // The chunks' partners, kept between builds: growing them anew at every build took page faults
+  // on the build's critical path.
+  std::vector<std::vector<std::uint32_t>>& found = found_;
+  found.resize(std::max(found.size(), static_cast<std::size_t>(omp_get_max_threads())));
+  for (auto& f : found) f.clear();
   std::size_t chunks = 1;
   std::exception_ptr failure;
 #pragma omp parallel if (n >= kParallelThreshold)
@@ -162,18 +186,20 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
       }
     }
   }
-  found = {};
 
-  assign_on_huge_pages(history_, npairs, Vec3{});
-  if (!carried.empty()) {
-#pragma omp parallel for schedule(static) if (npairs >= kParallelThreshold)
-    for (std::size_t k = 0; k < npairs; ++k) {
+  // Every new pair's spring: the carried one, or zero.
+  resize_on_huge_pages(history_, npairs);
+#pragma omp parallel for schedule(static) if (opens_team(npairs))
+  for (std::size_t k = 0; k < npairs; ++k) {
+    Vec3 xi{};
+    if (!carried.empty()) {
       const std::uint32_t a = i_[k], b = j_[k];
       const std::uint64_t key = pair_key(a, b);
       auto it = std::lower_bound(carried.begin(), carried.end(), key,
                                  [](const auto& e, std::uint64_t v) { return e.first < v; });
-      if (it != carried.end() && it->first == key) history_[k] = a > b ? -it->second : it->second;
+      if (it != carried.end() && it->first == key) xi = a > b ? -it->second : it->second;
     }
+    history_[k] = xi;
   }
   build_incidence(n);
   ++builds_;
@@ -183,6 +209,7 @@ void PairList::remap(const std::vector<std::uint32_t>& order) {
   std::vector<std::uint32_t> new_index(order.size());
   for (std::size_t k = 0; k < order.size(); ++k)
     new_index[order[k]] = static_cast<std::uint32_t>(k);
+#pragma omp parallel for schedule(static) if (opens_team(i_.size()))
   for (std::size_t k = 0; k < i_.size(); ++k) {
     i_[k] = new_index[i_[k]];
     j_[k] = new_index[j_[k]];
@@ -192,18 +219,14 @@ void PairList::remap(const std::vector<std::uint32_t>& order) {
 
 void PairList::build_incidence(std::size_t n) {
   revision_ = next_revision();
-  assign_on_huge_pages(incident_start_, n + 1, 0u);
-  for (std::size_t k = 0; k < i_.size(); ++k) {
-    ++incident_start_[i_[k] + 1];
-    ++incident_start_[j_[k] + 1];
-  }
-  for (std::size_t k = 0; k < n; ++k) incident_start_[k + 1] += incident_start_[k];
-  resize_on_huge_pages(incident_, 2 * i_.size());
-  std::vector<std::uint32_t> fill(incident_start_.begin(), incident_start_.end() - 1);
-  for (std::size_t k = 0; k < i_.size(); ++k) {
-    incident_[fill[i_[k]]++] = static_cast<std::uint32_t>(2 * k);
-    incident_[fill[j_[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
-  }
+  const std::size_t npairs = i_.size();
+  counting_sort(
+      npairs, n, 2 * npairs,
+      [&](std::size_t k, auto&& sink) {
+        sink(i_[k], static_cast<std::uint32_t>(2 * k));
+        sink(j_[k], static_cast<std::uint32_t>(2 * k + 1));
+      },
+      incident_start_, incident_, sort_scratch_);
 }
 
 void PairList::assign(std::vector<std::uint32_t> i, std::vector<std::uint32_t> j,

@@ -185,7 +185,9 @@ void Simulation::rebuild_neighbors() {
   const auto builds = pairs_.builds();
   if (params_.run.sort_every > 0 && builds % params_.run.sort_every == 0) spatial_sort();
   pairs_.build(particles_, box_, cutoff_, max_radius_);
-  for (auto& d : particles_.displacement) d = Vec3{};
+  Vec3* displacement = particles_.displacement.data();
+#pragma omp parallel for schedule(static) if (opens_team(particles_.size()))
+  for (std::size_t i = 0; i < particles_.size(); ++i) displacement[i] = Vec3{};
   build_time_ = time_;
   timers_.neighbor += omp_get_wtime() - t0;
 }

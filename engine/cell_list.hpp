@@ -52,7 +52,6 @@ class CellList {
   std::vector<std::uint32_t> cell_index_;
   std::vector<std::uint32_t> start_;
   std::vector<std::uint32_t> sorted_;
-  std::vector<std::uint32_t> scratch_;  // counting_sort's rows, kept between builds
 };
 
 inline int CellList::coord(double x) const {

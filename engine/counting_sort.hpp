@@ -6,11 +6,11 @@
 // one item.
 //
 // Each thread takes a contiguous share of the items and counts its entries per bucket in a row
-// of its own (`scratch`, threads x buckets); a scan over the buckets, each thread a share of
+// of its own (threads x buckets); a scan over the buckets, each thread a share of
 // them, gives every thread its places in each bucket, after those of the threads before it,
-// which hold earlier items; the threads then write their entries there. Serial, the three
-// passes took 30-40 % of a neighbour rebuild on 2 threads while the other thread waited
-// (docs/performance.md, nineteenth session).
+// which hold earlier items; the threads then write their entries there. (Serial, these passes
+// and the neighbour build's other serial loops took about 30 % of a 2-thread rebuild at
+// N = 10^5, while the other thread waited: docs/performance.md, nineteenth session.)
 #pragma once
 
 #include <omp.h>
@@ -27,12 +27,14 @@ namespace densa::engine {
 template <class Entries>
 void counting_sort(std::size_t items, std::size_t buckets, std::size_t entries_total,
                    Entries&& entries, std::vector<std::uint32_t>& start,
-                   std::vector<std::uint32_t>& out, std::vector<std::uint32_t>& scratch) {
+                   std::vector<std::uint32_t>& out) {
   resize_on_huge_pages(start, buckets + 1);
   resize_on_huge_pages(out, entries_total);
   const bool team = opens_team(items);
   const std::size_t threads = team ? static_cast<std::size_t>(omp_get_max_threads()) : 1;
-  resize_on_huge_pages(scratch, threads * buckets);
+  // (freed at the end: at N = 10^6 the incidence's rows are 8 MB, against a budget of 1 KiB per
+  // particle)
+  std::vector<std::uint32_t> scratch(threads * buckets);
   std::vector<std::uint32_t> share_total(threads, 0);
   auto body = [&](std::size_t me, std::size_t nt, auto&& barrier) {
     std::uint32_t* row = scratch.data() + me * buckets;

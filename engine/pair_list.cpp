@@ -119,11 +119,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   // (every particle's counts are written by the search)
   resize_on_huge_pages(count_, n);
   resize_on_huge_pages(far_count_, n);
-  // The chunks' partners, kept between builds: growing them anew at every build took page faults
-  // on the build's critical path.
-  std::vector<std::vector<std::uint32_t>>& found = found_;
-  found.resize(std::max(found.size(), static_cast<std::size_t>(omp_get_max_threads())));
-  for (auto& f : found) f.clear();
+  std::vector<std::vector<std::uint32_t>> found(static_cast<std::size_t>(omp_get_max_threads()));
   std::size_t chunks = 1;
   std::exception_ptr failure;
 #pragma omp parallel if (n >= kParallelThreshold)
@@ -186,6 +182,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
       }
     }
   }
+  found = {};
 
   // Every new pair's spring: the carried one, or zero.
   resize_on_huge_pages(history_, npairs);
@@ -226,7 +223,7 @@ void PairList::build_incidence(std::size_t n) {
         sink(i_[k], static_cast<std::uint32_t>(2 * k));
         sink(j_[k], static_cast<std::uint32_t>(2 * k + 1));
       },
-      incident_start_, incident_, sort_scratch_);
+      incident_start_, incident_);
 }
 
 void PairList::assign(std::vector<std::uint32_t> i, std::vector<std::uint32_t> j,

@@ -79,8 +79,6 @@ class PairList {
   std::vector<Vec3> history_;
   std::vector<std::uint32_t> incident_start_, incident_;
   std::vector<std::uint32_t> count_, far_count_;
-  std::vector<std::uint32_t> sort_scratch_;        // build_incidence's counting_sort rows
-  std::vector<std::vector<std::uint32_t>> found_;  // build's partners per thread
   std::vector<std::size_t> segment_start_{0, 0, 0};
   std::int64_t builds_ = 0;
   std::uint64_t revision_ = 0;

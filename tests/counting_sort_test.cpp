@@ -46,13 +46,13 @@ TEST(CountingSort, MatchesAStableSortWithOneTwoOrThreeThreads) {
                        [](const Entry& a, const Entry& b) { return a.bucket < b.bucket; });
       for (int threads : {1, 2, 3}) {
         omp_set_num_threads(threads);
-        std::vector<std::uint32_t> start, out, scratch;
+        std::vector<std::uint32_t> start, out;
         engine::counting_sort(
             items, buckets, flat.size(),
             [&](std::size_t k, auto&& sink) {
               for (const Entry& e : input[k]) sink(e.bucket, e.value);
             },
-            start, out, scratch);
+            start, out);
         const auto what = testing::Message() << items << " items, " << buckets << " buckets, "
                                              << threads << " threads";
         ASSERT_EQ(start.size(), buckets + 1) << what;

@@ -1,7 +1,8 @@
 // A stable counting sort of entries into buckets, on every thread of a team, with the same
 // result for any number of threads: the cell list's particles by cell, the pair list's
 // incidence (each pair's two entries by particle). Item k gives its entries, in order, through
-// `entries(k, sink)`, which calls sink(bucket, value) for each. The result: bucket b holds
+// `entries(k, sink)`, which calls sink(bucket, value) for each; `entries_total` is the number of
+// entries of all the items together. The result: bucket b holds
 // out[start[b] .. start[b + 1]), its values in the order of their items, and of the entries of
 // one item.
 //

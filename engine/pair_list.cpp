@@ -80,8 +80,9 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
 
   // The pairs that i lists, appended to `out` in the order of the candidates (the 27 cells
   // around i); each carries kNear when within interaction range now (the list distance without
-  // the skin). The candidates are gathered first and then tested without a branch: "listed" and
-  // "in range" were branches the predictor could not learn (nineteenth session).
+  // the skin). Returns how many are near. The candidates are gathered first and then tested without
+  // a branch: "listed" and "in range" were branches the predictor could not learn (nineteenth
+  // session).
   constexpr std::uint32_t kNear = 0x80000000u;
   auto visit = [&](std::size_t i, std::vector<std::uint32_t>& candidates,
                    std::vector<std::uint32_t>& out) {
@@ -100,15 +101,19 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     out.resize(at + m);
     std::uint32_t* kept = out.data() + at;
     std::size_t count = 0;
+    std::uint32_t near = 0;
     for (std::size_t q = 0; q < m; ++q) {
       const std::uint32_t j = candidates[q];
       const double rc = cutoff.list_distance(ai, p.radius[j]);
       const double reach = rc - cutoff.skin;
       const double d2 = norm2(box.minimum_image(ri, p.position[j]).r);
-      kept[count] = j | (static_cast<std::uint32_t>(d2 < reach * reach) << 31);
-      count += static_cast<std::size_t>(lists_pair(i, j, n) & (d2 < rc * rc));
+      const bool listed = lists_pair(i, j, n) & (d2 < rc * rc), is_near = d2 < reach * reach;
+      kept[count] = j | (static_cast<std::uint32_t>(is_near) << 31);
+      count += static_cast<std::size_t>(listed);
+      near += static_cast<std::uint32_t>(listed & is_near);
     }
     out.resize(at + count);
+    return near;
   };
 
   // One search: each thread keeps the partners of a contiguous chunk of particles (the flag bit
@@ -133,9 +138,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
       std::vector<std::uint32_t>& out = found[me];
       for (std::size_t i = n * me / team; i < n * (me + 1) / team; ++i) {
         const std::size_t from = out.size();
-        visit(i, candidates, out);
-        std::uint32_t near = 0;
-        for (std::size_t k = from; k < out.size(); ++k) near += out[k] >> 31;
+        const std::uint32_t near = visit(i, candidates, out);
         count_[i] = near;
         far_count_[i] = static_cast<std::uint32_t>(out.size() - from) - near;
       }

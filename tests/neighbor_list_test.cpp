@@ -27,6 +27,17 @@ std::set<std::pair<std::int64_t, std::int64_t>> brute_force_pairs(const engine::
   return s;
 }
 
+// The list's pairs by the particles' ids, each pair once (a pair listed twice fails).
+std::set<std::pair<std::int64_t, std::int64_t>> listed_pairs(const engine::PairList& list,
+                                                             const engine::ParticleStore& store) {
+  std::set<std::pair<std::int64_t, std::int64_t>> got;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const auto a = store.id[list.first()[k]], b = store.id[list.second()[k]];
+    EXPECT_TRUE(got.insert({std::min(a, b), std::max(a, b)}).second) << "duplicate pair";
+  }
+  return got;
+}
+
 // n spheres at random in a box of side L, every second one large (a = 1.4, the others 1).
 engine::ParticleStore random_bidisperse_store(std::size_t n, double L, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -51,11 +62,7 @@ TEST(NeighborList, MatchesBruteForceAtAnyOffsetWithOneAndTwoThreads) {
       omp_set_num_threads(threads);
       engine::PairList list;
       list.build(store, box, cutoff, 1.4);
-      std::set<std::pair<std::int64_t, std::int64_t>> got;
-      for (std::size_t k = 0; k < list.size(); ++k) {
-        const auto a = store.id[list.first()[k]], b = store.id[list.second()[k]];
-        EXPECT_TRUE(got.insert({std::min(a, b), std::max(a, b)}).second) << "duplicate pair";
-      }
+      const auto got = listed_pairs(list, store);
       EXPECT_EQ(got, expect) << "strain " << strain << " threads " << threads;
       EXPECT_GT(got.size(), 100u);
     }
@@ -87,11 +94,7 @@ TEST(NeighborList, SkippingCellsBehindTheParticleLosesNoPairInACellSortedStore) 
       const auto expect = brute_force_pairs(store, box, cutoff);
       engine::PairList list;
       list.build(store, box, cutoff, 1.4);
-      std::set<std::pair<std::int64_t, std::int64_t>> got;
-      for (std::size_t k = 0; k < list.size(); ++k) {
-        const auto a = store.id[list.first()[k]], b = store.id[list.second()[k]];
-        EXPECT_TRUE(got.insert({std::min(a, b), std::max(a, b)}).second) << "duplicate pair";
-      }
+      const auto got = listed_pairs(list, store);
       EXPECT_EQ(got, expect) << "strain " << strain << " worn " << worn;
       EXPECT_GT(got.size(), 1000u);
     }

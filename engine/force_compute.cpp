@@ -53,8 +53,9 @@ ContactForce ForceCompute::contact_forces(const ParticleStore& p, const PairList
 }
 
 // The pair pass offers its threads' busy times to PairRanges::rebalance over windows of this
-// many evaluations.
+// many evaluations, or fewer once the window's pair passes took kBalanceSeconds.
 constexpr int kBalanceWindow = 20;
+constexpr double kBalanceSeconds = 0.02;
 namespace {
 
 bool gathers_exceed_l2(std::size_t n) {
@@ -199,7 +200,9 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
   reduce_seconds += t2 - t1;
   // Every kBalanceWindow evaluations, the threads' shares of the pairs may move towards their
   // speeds (PairRanges::rebalance).
-  if (++balance_window_ == kBalanceWindow) {
+  if (++balance_window_ == kBalanceWindow ||
+      (!range_seconds_.empty() &&
+       *std::max_element(range_seconds_.begin(), range_seconds_.end()) >= kBalanceSeconds)) {
     ranges_.rebalance(range_seconds_);
     range_seconds_.assign(range_seconds_.size(), 0.0);
     balance_window_ = 0;

@@ -53,9 +53,12 @@ void PairRanges::rebalance(const std::vector<double>& busy_seconds) {
 
 void PairRanges::update(const PairList& pairs, std::size_t n_particles, std::size_t ranges) {
   if (ranges == 0) ranges = 1;
-  if (pairs.revision() == revision_ && ranges == ranges_ && n_particles == n_ &&
-      pairs.size() == npairs_ && !shares_changed_)
-    return;
+  const bool same_list = pairs.revision() == revision_ && ranges == ranges_ && n_particles == n_ &&
+                         pairs.size() == npairs_;
+  if (same_list && !shares_changed_) return;
+  // Only the shares moved: the cuts move with the bounds (move_cuts), no pass over the store.
+  const bool cuts_move = same_list && ranges > 1;
+  if (cuts_move) old_bounds_ = bounds_;
   if (share_.size() != ranges) {
     if (!share_.empty()) {
       if (earlier_share_.size() <= share_.size()) earlier_share_.resize(share_.size() + 1);
@@ -73,7 +76,6 @@ void PairRanges::update(const PairList& pairs, std::size_t n_particles, std::siz
   ranges_ = ranges;
   n_ = n_particles;
   npairs_ = pairs.size();
-  cut_count_ = 0;
 
   // Range bounds from the cumulative shares; particle bounds where the ranges' first listing
   // particles start (pairs are grouped by first in store order; clamped, for any list).
@@ -89,37 +91,89 @@ void PairRanges::update(const PairList& pairs, std::size_t n_particles, std::siz
     const std::size_t p = bounds_[r] < npairs_ ? first[bounds_[r]] : n_;
     particle_bounds_[r] = std::clamp(p, particle_bounds_[r - 1], n_);
   }
-  if (ranges_ > 1) find_cuts(pairs);
+  if (cuts_move) {
+    move_cuts(pairs);
+  } else if (ranges_ > 1) {
+    find_cuts(pairs);
+  } else {
+    cut_count_ = 0;
+    cut_list_.clear();
+  }
   shares_changed_ = false;
   revision_ = pairs.revision();
 }
 
-void PairRanges::find_cuts(const PairList& pairs) {
+bool PairRanges::mark_if_cut(const PairList& pairs, std::size_t i, std::size_t finisher) {
   // Incidence entries are in increasing pair order: a particle's pairs span its first and last,
   // and those in its home range (the range of its first) come first. A cut particle's later
   // entries are its records: each flags its side of its pair.
+  const std::uint32_t* start = pairs.incident_start().data();
+  const std::uint32_t* incident = pairs.incident().data();
+  if (start[i] == start[i + 1]) return false;
+  const std::size_t lo = incident[start[i]] >> 1, hi = incident[start[i + 1] - 1] >> 1;
+  const std::size_t home = range_of(lo);
+  if (home == range_of(hi)) return false;
+  std::uint32_t e = start[i];
+  while ((incident[e] >> 1) < end(home)) ++e;
+  record_from_[i] = e;
+  // Records in ranges home + 1 .. range_of(hi): all in the finisher's own range, or not.
+  const bool elsewhere = range_of(incident[e] >> 1) != finisher || range_of(hi) != finisher;
+  particle_cut_[i] = static_cast<std::uint8_t>(kIsCut | (elsewhere ? kRecordsElsewhere : 0));
+  for (; e < start[i + 1]; ++e)
+    pair_cut_[incident[e] >> 1] |= (incident[e] & 1U) ? kSecondIsCut : kFirstIsCut;
+  cut_list_.push_back(static_cast<std::uint32_t>(i));
+  return true;
+}
+
+void PairRanges::find_cuts(const PairList& pairs) {
   const auto& start = pairs.incident_start();
-  const auto& incident = pairs.incident();
   assign_on_huge_pages(particle_cut_, n_, {});
   assign_on_huge_pages(record_from_, n_, {});
   assign_on_huge_pages(pair_cut_, npairs_, {});
+  cut_list_.clear();
   std::size_t finisher = 0;  // the range whose thread finishes particle i
   for (std::size_t i = 0; i < n_; ++i) {
     while (finisher + 1 < ranges_ && i >= particle_bounds_[finisher + 1]) ++finisher;
-    if (start[i] == start[i + 1]) continue;
-    const std::size_t lo = incident[start[i]] >> 1, hi = incident[start[i + 1] - 1] >> 1;
-    const std::size_t home = range_of(lo);
-    if (home == range_of(hi)) continue;
-    ++cut_count_;
-    std::uint32_t e = start[i];
-    while ((incident[e] >> 1) < end(home)) ++e;
-    record_from_[i] = e;
-    // Records in ranges home + 1 .. range_of(hi): all in the finisher's own range, or not.
-    const bool elsewhere = range_of(incident[e] >> 1) != finisher || range_of(hi) != finisher;
-    particle_cut_[i] = static_cast<std::uint8_t>(kIsCut | (elsewhere ? kRecordsElsewhere : 0));
-    for (; e < start[i + 1]; ++e)
-      pair_cut_[incident[e] >> 1] |= (incident[e] & 1U) ? kSecondIsCut : kFirstIsCut;
+    if (start[i] != start[i + 1]) mark_if_cut(pairs, i, finisher);
   }
+  cut_count_ = cut_list_.size();
+}
+
+void PairRanges::move_cuts(const PairList& pairs) {
+  // A particle is cut when a bound b lies in (lo, hi], its pairs' span. One that the old bounds
+  // did not cut but a new bound b' does had its lowest pair in [b, b') (b' above b) or its
+  // highest in [b', b) (b' below): the old cut particles and the particles of the pairs between
+  // an old bound and its new place are all that can be cut now. Their flags are cleared, then
+  // each is looked at once (an old cut particle may be one of those pairs' too).
+  const std::uint32_t* start = pairs.incident_start().data();
+  const std::uint32_t* incident = pairs.incident().data();
+  candidates_.swap(cut_list_);
+  cut_list_.clear();
+  for (const std::uint32_t i : candidates_) {
+    particle_cut_[i] = 0;
+    for (std::uint32_t e = record_from_[i]; e < start[i + 1]; ++e) pair_cut_[incident[e] >> 1] = 0;
+  }
+  const std::uint32_t* first = pairs.first().data();
+  const std::uint32_t* second = pairs.second().data();
+  for (std::size_t r = 1; r < ranges_; ++r)
+    for (std::size_t k = std::min(old_bounds_[r], bounds_[r]),
+                     k_end = std::max(old_bounds_[r], bounds_[r]);
+         k < k_end; ++k) {
+      candidates_.push_back(first[k]);
+      candidates_.push_back(second[k]);
+    }
+  for (const std::uint32_t i : candidates_) {
+    if (particle_cut_[i]) continue;  // already looked at, and cut
+    const std::size_t finisher =
+        static_cast<std::size_t>(
+            std::upper_bound(particle_bounds_.begin() + 1,
+                             particle_bounds_.begin() + static_cast<std::ptrdiff_t>(ranges_), i) -
+            particle_bounds_.begin()) -
+        1;
+    mark_if_cut(pairs, i, finisher);
+  }
+  candidates_.clear();
+  cut_count_ = cut_list_.size();
 }
 
 }  // namespace densa::engine

@@ -71,7 +71,14 @@ class PairRanges {
 
  private:
   std::size_t range_of(std::size_t k) const;
+  // Flags particle i (finished by range `finisher`) and its records when it is cut.
+  bool mark_if_cut(const PairList& pairs, std::size_t i, std::size_t finisher);
+  // All cuts, from a pass over the store (a new list or range count).
   void find_cuts(const PairList& pairs);
+  // The cuts after a move of the bounds alone (new shares): from the old cut particles and the
+  // pairs between each old bound and its new place, not the whole store. At N = 10^6 a pass
+  // over the store took about as long as the drift.
+  void move_cuts(const PairList& pairs);
 
   std::size_t ranges_ = 0, npairs_ = 0, n_ = 0, cut_count_ = 0;
   std::uint64_t revision_ = ~std::uint64_t{0};
@@ -82,6 +89,9 @@ class PairRanges {
   std::vector<std::size_t> bounds_{0, 0}, particle_bounds_{0, 0};
   std::vector<std::uint8_t> pair_cut_, particle_cut_;
   std::vector<std::uint32_t> record_from_;
+  std::vector<std::uint32_t> cut_list_;    // the cut particles
+  std::vector<std::uint32_t> candidates_;  // move_cuts' scratch, kept (no allocation per move)
+  std::vector<std::size_t> old_bounds_;    // the bounds before a move
 };
 
 }  // namespace densa::engine

@@ -144,6 +144,53 @@ TEST(PairRanges, RebalanceMovesTheSharesTowardsTheSpeeds) {
   EXPECT_GT(pr.end(0), 0u);
 }
 
+// New shares move the cuts with the bounds (PairRanges::move_cuts, not a pass over the store):
+// after every move, small or large, up or down, what a fresh split with the same shares finds.
+TEST(PairRanges, CutsMovedWithTheBoundsAreThoseOfAFreshSplit) {
+  const double L = 24.0;
+  engine::ParticleStore store;
+  random_list(1500, L, 5, store);
+  const engine::LeesEdwardsBox box(L, 0.0);
+  engine::CellList cells;
+  cells.build(store.position, box, 3.7);
+  store.permute(cells.sorted());
+  engine::PairList list;
+  list.build(store, box, engine::PairCutoff{0.5, 0.2}, 1.4);
+  const std::vector<std::vector<double>> moves[2] = {
+      {{0.5, 0.5}, {0.48, 0.52}, {0.6, 0.4}, {0.1, 0.9}, {0.9, 0.1}, {0.5, 0.5}, {0.5001, 0.4999}},
+      {{0.2, 0.3, 0.5}, {0.3, 0.3, 0.4}, {0.05, 0.9, 0.05}, {0.6, 0.1, 0.3}, {0.2, 0.3, 0.5}}};
+  std::size_t compared = 0;
+  for (const auto& sequence : moves) {
+    const std::size_t ranges = sequence.front().size();
+    engine::PairRanges moved;
+    moved.set_shares(sequence.front());
+    moved.update(list, store.size(), ranges);
+    for (const auto& shares : sequence) {
+      moved.set_shares(shares);
+      moved.update(list, store.size(), ranges);
+      engine::PairRanges fresh;
+      fresh.set_shares(shares);
+      fresh.update(list, store.size(), ranges);
+      ASSERT_EQ(moved.cut_particles(), fresh.cut_particles());
+      EXPECT_GT(fresh.cut_particles(), 0u);
+      for (std::size_t r = 0; r < ranges; ++r) {
+        ASSERT_EQ(moved.begin(r), fresh.begin(r));
+        ASSERT_EQ(moved.particle_begin(r), fresh.particle_begin(r));
+      }
+      for (std::size_t i = 0; i < store.size(); ++i) {
+        ASSERT_EQ(moved.particle_cuts()[i], fresh.particle_cuts()[i]) << "particle " << i;
+        if (fresh.particle_cuts()[i]) {
+          ASSERT_EQ(moved.records_from()[i], fresh.records_from()[i]) << "particle " << i;
+        }
+      }
+      for (std::size_t k = 0; k < list.size(); ++k)
+        ASSERT_EQ(moved.pair_cuts()[k], fresh.pair_cuts()[k]) << "pair " << k;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 12u);
+}
+
 // A thread count used before comes back with the shares it had (densa bench alternates 1 and 2
 // threads on one run); a count never used starts from equal shares.
 TEST(PairRanges, ACountUsedBeforeKeepsItsShares) {

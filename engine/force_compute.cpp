@@ -52,10 +52,6 @@ ContactForce ForceCompute::contact_forces(const ParticleStore& p, const PairList
   return spring_forces(contact_, g, pairs.history()[k]);
 }
 
-// The pair pass offers its threads' busy times to PairRanges::rebalance over windows of this
-// many evaluations, or fewer once the window's pair passes took kBalanceSeconds.
-constexpr int kBalanceWindow = 20;
-constexpr double kBalanceSeconds = 0.02;
 namespace {
 
 bool gathers_exceed_l2(std::size_t n) {
@@ -100,7 +96,7 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
   const std::size_t n = p.size();
   const bool in_team = opens_team(n);
   ranges_.update(pairs, n, in_team ? nthreads : 1);
-  if (range_seconds_.size() != ranges_.ranges()) range_seconds_.assign(ranges_.ranges(), 0.0);
+  balance_window_.resize(ranges_.ranges());
   if (particle_sum_.size() != n) assign_on_huge_pages(particle_sum_, n, PairSum{});
   prefetch_partners_ = prefetch_ == PrefetchMode::on ||
                        (prefetch_ == PrefetchMode::automatic && gathers_exceed_l2(n));
@@ -152,7 +148,7 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
     thread_pair_seconds_[me] += busy;
     // One range per thread (the whole team): the busy time is that range's.
     if (static_cast<std::size_t>(omp_get_num_threads()) == ranges_.ranges())
-      range_seconds_[me] += busy;
+      balance_window_.record(me, busy);
     mine.max_overlap = thread_max_overlap;
     timed_wait(mine.wait_after_pairs);
 #pragma omp master
@@ -198,14 +194,11 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
   const double t2 = omp_get_wtime();
   pair_seconds += t1 - t_opened;
   reduce_seconds += t2 - t1;
-  // Every kBalanceWindow evaluations, the threads' shares of the pairs may move towards their
-  // speeds (PairRanges::rebalance).
-  if (++balance_window_ == kBalanceWindow ||
-      (!range_seconds_.empty() &&
-       *std::max_element(range_seconds_.begin(), range_seconds_.end()) >= kBalanceSeconds)) {
-    ranges_.rebalance(range_seconds_);
-    range_seconds_.assign(range_seconds_.size(), 0.0);
-    balance_window_ = 0;
+  // The threads' shares of the pairs may move towards their speeds when a balance window
+  // closes (engine/balance_window.hpp), from each range's median busy time in it.
+  if (balance_window_.close_evaluation()) {
+    ranges_.rebalance(balance_window_.typical());
+    balance_window_.restart();
   }
 
   stats.max_overlap = max_overlap;

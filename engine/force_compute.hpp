@@ -15,6 +15,7 @@
 #include <cstdint>
 
 #include "engine/activity.hpp"
+#include "engine/balance_window.hpp"
 #include "engine/kernel_timers.hpp"
 #include "engine/lees_edwards_box.hpp"
 #include "engine/pair_forces.hpp"
@@ -148,7 +149,7 @@ class ForceCompute {
   void pair_pass(ParticleStore& particles, PairList& pairs, const LeesEdwardsBox& box, double dt,
                  double& max_overlap);
   std::vector<double> thread_pair_seconds_;
-  std::vector<double> range_seconds_;  // per range, in the current balance window
+  BalanceWindow balance_window_;  // the pair pass's busy times, for ranges_.rebalance
   // Between the pair pass and the particle pass; each thread's largest overlap and health, one
   // cache line each, combined after the pass (no critical section: an uncontended one is cheap,
   // a contended one sleeps in the kernel).
@@ -161,7 +162,6 @@ class ForceCompute {
   };
   TeamWaits team_waits_;
   std::vector<ThreadResult> thread_result_;
-  int balance_window_ = 0;
 };
 
 }  // namespace densa::engine

@@ -1,7 +1,8 @@
 // Micro-benchmarks of the step loop's kernels, parameterised by N and phi (x100):
-// cell-list build, Verlet rebuild, the force pass (pairs + per-particle sums), a whole step,
-// ten systems stepped in turn (the pair loop without a learnt branch history), the per-particle
-// pass and the drift alone, the stress and the thermo sample. Run: build/bench/densa_microbench
+// cell-list build, pair-list build, Verlet rebuild, the force pass (pairs + per-particle sums), a
+// whole step, ten systems stepped in turn (the pair loop without a learnt branch history), the
+// per-particle pass and the drift alone, the stress and the thermo sample. Run:
+// build/bench/densa_microbench
 // --benchmark_filter=...
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -62,6 +63,25 @@ void BM_NeighborRebuild(benchmark::State& state) {
   state.counters["pairs"] = static_cast<double>(sim.pairs().size());
 }
 BENCHMARK(BM_NeighborRebuild)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+
+// The pair list's build alone (cell list, search, the springs carried over, the incidence
+// lists), from the state of the system's last build: what BM_NeighborRebuild spends beyond its
+// force evaluation and the occasional spatial sort.
+void BM_PairListBuild(benchmark::State& state) {
+  Simulation& sim = system_for(state.range(0), state.range(1), true);
+  const Parameters& p = sim.params();
+  const densa::engine::PairCutoff cutoff{
+      p.lubrication.h_cut, p.run.skin * std::min(p.system.radius_small, p.system.radius_large)};
+  const double max_radius = std::max(p.system.radius_small, p.system.radius_large);
+  densa::engine::PairList list = sim.pairs();
+  for (auto _ : state) {
+    list.build(sim.particles(), sim.box(), cutoff, max_radius);
+    benchmark::DoNotOptimize(list.first().data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.counters["pairs"] = static_cast<double>(list.size());
+}
+BENCHMARK(BM_PairListBuild)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 
 // detail: the step records the per-pair detail, as the observed steps of a run do (thermo,
 // frames); without it, as every step between outputs (pair forces into per-particle sums).

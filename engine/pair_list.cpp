@@ -5,6 +5,7 @@
 #include <atomic>
 #include <exception>
 #include <numeric>
+#include <type_traits>
 
 #include <omp.h>
 
@@ -95,13 +96,58 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
       const std::size_t ahead = lowest >= i ? lowest - i : lowest + n - i;  // (lowest - i) mod n
       return !(2 * ahead > n && ahead + (highest - lowest) <= n);
     };
-    candidates.clear();
-    cells_.for_each_candidate(ri, box, may_list, [&](std::uint32_t j) { candidates.push_back(j); });
-    const std::size_t m = candidates.size(), at = out.size();
-    out.resize(at + m);
-    std::uint32_t* kept = out.data() + at;
+    const std::size_t at = out.size();
     std::size_t count = 0;
     std::uint32_t near = 0;
+    if (!cells_.brute_force() && cells_.all_in_box()) {
+      // The cells as runs of contiguous cells, each with its particles' image (CellList::
+      // candidate_runs: the same images and bits as the minimum image, 9-12 runs instead of 27
+      // cells, twentieth session); the runs wholly behind i skipped.
+      CellList::CandidateRun runs[CellList::kMaxRuns];
+      std::size_t bound = 0;
+      const std::size_t nruns = cells_.candidate_runs(ri, box, may_list, runs, bound);
+      out.resize(at + bound);
+      std::uint32_t* kept = out.data() + at;
+      const std::uint32_t* sorted = cells_.sorted().data();
+      // A run wholly ahead of i, cyclically by less than half the store, is listed by i whole
+      // (lists_pair): its candidates skip the test.
+      auto wholly_listed = [&](std::uint32_t lowest, std::uint32_t highest) {
+        const std::size_t ahead = lowest >= i ? lowest - i : lowest + n - i;  // (lowest - i) mod n
+        return ahead != 0 && 2 * (ahead + (highest - lowest)) < n;
+      };
+      auto scan_run = [&](const CellList::CandidateRun& run, auto whole) {
+        for (std::uint32_t q = run.from; q < run.to; ++q) {
+          const std::uint32_t j = sorted[q];
+          const double rc = cutoff.list_distance(ai, p.radius[j]);
+          const double reach = rc - cutoff.skin;
+          Vec3 d = ri - p.position[j];
+          d.y -= run.y_shift;
+          d.x -= run.x_offset;
+          d.x -= run.x_shift;
+          d.z -= run.z_shift;
+          const double d2 = norm2(d);
+          const bool by_index = decltype(whole)::value || lists_pair(i, j, n);
+          const bool listed = by_index & (d2 < rc * rc), is_near = d2 < reach * reach;
+          kept[count] = j | (static_cast<std::uint32_t>(is_near) << 31);
+          count += static_cast<std::size_t>(listed);
+          near += static_cast<std::uint32_t>(listed & is_near);
+        }
+      };
+      for (std::size_t r = 0; r < nruns; ++r) {
+        if (wholly_listed(runs[r].lowest, runs[r].highest)) {
+          scan_run(runs[r], std::true_type{});
+        } else {
+          scan_run(runs[r], std::false_type{});
+        }
+      }
+      out.resize(at + count);
+      return near;
+    }
+    candidates.clear();
+    cells_.for_each_candidate(ri, box, may_list, [&](std::uint32_t j) { candidates.push_back(j); });
+    const std::size_t m = candidates.size();
+    out.resize(at + m);
+    std::uint32_t* kept = out.data() + at;
     for (std::size_t q = 0; q < m; ++q) {
       const std::uint32_t j = candidates[q];
       const double rc = cutoff.list_distance(ai, p.radius[j]);
@@ -187,7 +233,22 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   }
   found = {};
 
-  // Every new pair's spring: the carried one, or zero.
+  // Every new pair's spring: the carried one, or zero. The carried springs of the pairs whose
+  // lower place is a are carried[carried_from[a] .. carried_from[a + 1]) (the keys are sorted,
+  // lower place first): a pair looks through those few instead of searching them all (a binary
+  // search per pair was a tenth of a build, twentieth session).
+  std::vector<std::uint32_t> carried_from;
+  if (!carried.empty()) {
+    carried_from.resize(n + 1);
+    const std::size_t nc = carried.size();
+#pragma omp parallel for schedule(static) if (opens_team(nc))
+    for (std::size_t e = 0; e <= nc; ++e) {
+      // Entry e is the first of every lower place in (the previous entry's, its own].
+      const std::size_t below = e == 0 ? 0 : (carried[e - 1].first >> 32) + 1;
+      const std::size_t upto = e == nc ? n : carried[e].first >> 32;
+      for (std::size_t a = below; a <= upto; ++a) carried_from[a] = static_cast<std::uint32_t>(e);
+    }
+  }
   resize_on_huge_pages(history_, npairs);
 #pragma omp parallel for schedule(static) if (opens_team(npairs))
   for (std::size_t k = 0; k < npairs; ++k) {
@@ -195,9 +256,9 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     if (!carried.empty()) {
       const std::uint32_t a = i_[k], b = j_[k];
       const std::uint64_t key = pair_key(a, b);
-      auto it = std::lower_bound(carried.begin(), carried.end(), key,
-                                 [](const auto& e, std::uint64_t v) { return e.first < v; });
-      if (it != carried.end() && it->first == key) xi = a > b ? -it->second : it->second;
+      const std::size_t lower = std::min(a, b);
+      for (std::uint32_t e = carried_from[lower]; e < carried_from[lower + 1]; ++e)
+        if (carried[e].first == key) xi = a > b ? -carried[e].second : carried[e].second;
     }
     history_[k] = xi;
   }

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <random>
 #include <set>
 
+#include "engine/cell_list.hpp"
 #include "engine/pair_list.hpp"
 #include "tests/test_helpers.hpp"
 
@@ -98,6 +100,71 @@ TEST(NeighborList, SkippingCellsBehindTheParticleLosesNoPairInACellSortedStore) 
       EXPECT_EQ(got, expect) << "strain " << strain << " worn " << worn;
       EXPECT_GT(got.size(), 1000u);
     }
+  }
+}
+
+// Spheres on the box's faces, edges and corners: coordinates 0 and the largest double below L
+// (whose cell coordinate x / cell side may round up to the number of cells), beside spheres
+// just inside, at several offsets. The search takes each neighbour cell's image from how far its
+// raw coordinate lies outside the box (CellList::candidate_runs); the list must still be the
+// brute force's, and each listed pair's near flag that of the minimum image.
+TEST(NeighborList, SpheresOnTheBoxFacesFindTheirImagesAtAnyOffset) {
+  // 5 cells per side, whose side makes (the largest double below L) / side round up to 5.
+  const double L = 20.02;
+  const double top = std::nextafter(L, 0.0);
+  std::vector<testing_support::Sphere> s;
+  const double at[] = {0.0, 0.7, L / 2, L - 1.3, top};
+  for (double x : at)
+    for (double y : at)
+      for (double z : at) {
+        testing_support::Sphere sp;
+        sp.position = {x, y, z};
+        sp.radius = s.size() % 2 ? 1.4 : 1.0;
+        s.push_back(sp);
+      }
+  const auto store = testing_support::make_store(s, 1.0);
+  const engine::PairCutoff cutoff{0.5, 0.2};
+  engine::CellList cells;
+  cells.build(store.position, engine::LeesEdwardsBox(L, 0.0), cutoff.list_distance(1.4, 1.4));
+  ASSERT_EQ(cells.cells_per_side(), 5);
+  ASSERT_EQ(std::floor(top / (L / 5)), 5.0);  // the edge the test is about
+  for (double strain : {0.0, 0.1, 0.5, 0.9999}) {
+    engine::LeesEdwardsBox box(L, 1e-3);
+    box.set_strain(strain);
+    const auto expect = brute_force_pairs(store, box, cutoff);
+    engine::PairList list;
+    list.build(store, box, cutoff, 1.4);
+    EXPECT_EQ(listed_pairs(list, store), expect) << "strain " << strain;
+    EXPECT_GT(expect.size(), 200u);
+    // Near pairs (within the interaction range, the list distance less the skin) come first in
+    // their block (PairList::segment_start): each pair's segment says whether it is near.
+    const auto& seg = list.segment_start();
+    for (std::size_t b = 0; b + 1 < seg.size(); ++b)
+      for (std::size_t k = seg[b]; k < seg[b + 1]; ++k) {
+        const auto i = list.first()[k], j = list.second()[k];
+        const double reach = cutoff.list_distance(store.radius[i], store.radius[j]) - cutoff.skin;
+        const double d2 = norm2(box.minimum_image(store.position[i], store.position[j]).r);
+        EXPECT_EQ(d2 < reach * reach, b % 2 == 0) << "pair " << k << " strain " << strain;
+      }
+  }
+}
+
+// Positions outside the box (a store filled by hand; the engine wraps its own): the search
+// falls back to the minimum image of every candidate, and the list is still the brute force's.
+TEST(NeighborList, PositionsOutsideTheBoxStillFindEveryPair) {
+  const double L = 16.0;
+  auto store = random_bidisperse_store(400, L, 42);
+  for (std::size_t k = 0; k < store.size(); k += 3) store.position[k].x += L;
+  for (std::size_t k = 1; k < store.size(); k += 5) store.position[k].z -= L;
+  const engine::PairCutoff cutoff{0.5, 0.2};
+  for (double strain : {0.0, 0.3}) {
+    engine::LeesEdwardsBox box(L, 1e-3);
+    box.set_strain(strain);
+    engine::PairList list;
+    list.build(store, box, cutoff, 1.4);
+    const auto expect = brute_force_pairs(store, box, cutoff);
+    EXPECT_EQ(listed_pairs(list, store), expect) << "strain " << strain;
+    EXPECT_GT(expect.size(), 100u);
   }
 }
 

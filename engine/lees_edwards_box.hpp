@@ -1,6 +1,8 @@
 // The sheared periodic box (SPEC §1 "Flow"). The image of the box above (y + L) is displaced by
-// +offset in x and moves with +shear_rate*L in x. These are the ONLY functions that know about
-// images: every pair computation, the stress, the neighbour search and the writers use them.
+// +offset in x and moves with +shear_rate*L in x. Every pair computation, the stress and the
+// writers take their images from these functions; the neighbour search takes each neighbour
+// cell's image from the cell grid and applies it with minimum_image's own subtractions
+// (CellList::candidate_runs), so the same separation to the bit.
 #pragma once
 
 #include <cmath>

@@ -1,9 +1,11 @@
 // The threads' busy times in the pair pass over one balance window, for PairRanges::rebalance
 // (docs/performance.md, "What makes it fast"). A window closes after kEvaluations force
 // evaluations, or sooner once its pair passes took kSeconds (the slowest range's time per
-// evaluation, summed): at N = 10^6 that is every evaluation, at 10^4 every 20. What it offers
-// the rebalancing is each range's median over the window, so that one evaluation in which a
-// thread was held up (an interrupt, the VM, another process) does not move the shares.
+// evaluation, summed): at N = 10^6 that is every evaluation, at 10^5 every third, at 10^4 every
+// 20. What it offers the rebalancing is each range's median over the window (the lower one of
+// an even count), so that with three evaluations or more one in which a thread was held up (an
+// interrupt, the VM, another process) does not move the shares; an evaluation that alone fills
+// a window takes 20 ms or more, against which a hold-up of a few milliseconds weighs less.
 #pragma once
 
 #include <algorithm>
@@ -41,16 +43,17 @@ class BalanceWindow {
     return evaluations_ == kEvaluations || seconds_ >= kSeconds;
   }
 
-  // Per range, the median of its busy times over the window's evaluations (the upper one of an
-  // even count); 0 for a range that recorded nothing.
+  // Per range, the median of its busy times over the window's evaluations (the lower one of an
+  // even count: of two, the shorter); 0 for a range that recorded nothing.
   const std::vector<double>& typical() {
     typical_.resize(ranges_);
     std::array<double, kEvaluations> times{};
     const std::size_t m = evaluations_;
     for (std::size_t r = 0; r < ranges_; ++r) {
       for (std::size_t e = 0; e < m; ++e) times[e] = busy_[e * ranges_ + r];
-      std::nth_element(times.begin(), times.begin() + m / 2, times.begin() + m);
-      typical_[r] = m ? times[m / 2] : 0.0;
+      const std::size_t mid = m ? (m - 1) / 2 : 0;
+      std::nth_element(times.begin(), times.begin() + mid, times.begin() + m);
+      typical_[r] = m ? times[mid] : 0.0;
     }
     return typical_;
   }

@@ -23,7 +23,9 @@ class CellList {
   int cells_per_side() const { return nc_; }
   bool brute_force() const { return nc_ < 3; }
   // Whether every position was inside the box, [0, L)^3, at the build (the engine keeps them
-  // there: LeesEdwardsBox::wrap). candidate_runs needs it; for_each_candidate does not.
+  // there: LeesEdwardsBox::wrap). candidate_runs needs it; for_each_candidate takes each
+  // candidate's minimum image and tolerates x and z outside the box (not y under shear: its
+  // row's offset follows the cell).
   bool all_in_box() const { return all_in_box_; }
   std::uint32_t cell_of(const Vec3& r) const;
   const std::vector<std::uint32_t>& cell_index() const { return cell_index_; }

@@ -81,9 +81,8 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
 
   // The pairs that i lists, appended to `out` in the order of the candidates (the 27 cells
   // around i); each carries kNear when within interaction range now (the list distance without
-  // the skin). Returns how many are near. The candidates are gathered first and then tested without
-  // a branch: "listed" and "in range" were branches the predictor could not learn (nineteenth
-  // session).
+  // the skin). Returns how many are near. The candidates are tested without a branch: "listed"
+  // and "in range" were branches the predictor could not learn (nineteenth session).
   constexpr std::uint32_t kNear = 0x80000000u;
   auto visit = [&](std::size_t i, std::vector<std::uint32_t>& candidates,
                    std::vector<std::uint32_t>& out) {
@@ -101,8 +100,8 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     std::uint32_t near = 0;
     if (!cells_.brute_force() && cells_.all_in_box()) {
       // The cells as runs of contiguous cells, each with its particles' image (CellList::
-      // candidate_runs: the same images and bits as the minimum image, 9-12 runs instead of 27
-      // cells, twentieth session); the runs wholly behind i skipped.
+      // candidate_runs: the same images and bits as the minimum image, 9 runs instead of 27
+      // cells, 18 where z wraps; twentieth session); the runs wholly behind i skipped.
       CellList::CandidateRun runs[CellList::kMaxRuns];
       std::size_t bound = 0;
       const std::size_t nruns = cells_.candidate_runs(ri, box, may_list, runs, bound);
@@ -143,6 +142,8 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
       out.resize(at + count);
       return near;
     }
+    // A small box (brute force) or positions outside it: every candidate's minimum image, the
+    // candidates gathered first.
     candidates.clear();
     cells_.for_each_candidate(ri, box, may_list, [&](std::uint32_t j) { candidates.push_back(j); });
     const std::size_t m = candidates.size();
@@ -245,7 +246,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     for (std::size_t e = 0; e <= nc; ++e) {
       // Entry e is the first of every lower place in (the previous entry's, its own].
       const std::size_t below = e == 0 ? 0 : (carried[e - 1].first >> 32) + 1;
-      const std::size_t upto = e == nc ? n : carried[e].first >> 32;
+      const std::size_t upto = e == nc ? n : std::min<std::size_t>(carried[e].first >> 32, n);
       for (std::size_t a = below; a <= upto; ++a) carried_from[a] = static_cast<std::uint32_t>(e);
     }
   }

@@ -26,8 +26,8 @@ TEST(BalanceWindow, OneHeldUpEvaluationDoesNotMoveTheMedian) {
   ASSERT_EQ(closed_after, BalanceWindow::kEvaluations);
   const std::vector<double>& typical = w.typical();
   ASSERT_EQ(typical.size(), 2u);
-  EXPECT_DOUBLE_EQ(typical[0], 1e-4 * 1.10);  // the upper median of 100..119 us
-  EXPECT_DOUBLE_EQ(typical[1], 2e-4);         // the hold-up left out
+  EXPECT_DOUBLE_EQ(typical[0], 1e-4 * (1.0 + 0.01 * 9));  // the lower median of 100..119 us
+  EXPECT_DOUBLE_EQ(typical[1], 2e-4);                     // the hold-up left out
   w.restart();
   EXPECT_EQ(w.evaluations(), 0u);
 }
@@ -50,6 +50,16 @@ TEST(BalanceWindow, LongEvaluationsCloseTheWindowSooner) {
   EXPECT_EQ(w.evaluations(), 3u);
   EXPECT_DOUBLE_EQ(w.typical()[0], each);
   EXPECT_DOUBLE_EQ(w.typical()[1], 0.5 * each);
+  // Of two evaluations, the shorter: a range held up in one of them is taken at its other.
+  w.restart();
+  w.record(0, 0.7 * BalanceWindow::kSeconds);  // held up
+  w.record(1, 0.4 * BalanceWindow::kSeconds);
+  EXPECT_FALSE(w.close_evaluation());
+  w.record(0, 0.4 * BalanceWindow::kSeconds);
+  w.record(1, 0.4 * BalanceWindow::kSeconds);
+  EXPECT_TRUE(w.close_evaluation());  // 1.1 kSeconds
+  EXPECT_DOUBLE_EQ(w.typical()[0], 0.4 * BalanceWindow::kSeconds);
+  EXPECT_DOUBLE_EQ(w.typical()[1], 0.4 * BalanceWindow::kSeconds);
 }
 
 // A new range count starts an empty window; a range that recorded nothing reads 0 (which

@@ -74,7 +74,8 @@ TEST(Determinism, ThePairSplitBetweenThreadsDoesNotChangeTheRun) {
     EXPECT_TRUE(bitwise_equal(one.omega, two.omega)) << shares[0];
     EXPECT_EQ(one.eta_r, two.eta_r);
   }
-  // The shares are the ones asked for until the first rebalance (20 evaluations on).
+  // The shares are the ones asked for until the first rebalance (when a balance window closes,
+  // at the end of an evaluation; it takes effect at the next one).
   omp_set_num_threads(2);
   engine::Simulation sim(small_active_system());
   sim.set_pair_shares({0.8, 0.2});

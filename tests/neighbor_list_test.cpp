@@ -73,7 +73,7 @@ TEST(NeighborList, MatchesBruteForceAtAnyOffsetWithOneAndTwoThreads) {
 
 // The store in cell order, as the step loop keeps it (Simulation::spatial_sort): then about
 // half the 27 cells around a particle hold only particles behind it, which the search skips
-// (CellList::for_each_candidate's visit_cell). No pair may be lost with them, at any offset,
+// (the visit_run of CellList::candidate_runs). No pair may be lost with them, at any offset,
 // in a box of 7 cells per side, nor with the store's order partly worn (a few particles moved).
 TEST(NeighborList, SkippingCellsBehindTheParticleLosesNoPairInACellSortedStore) {
   const double L = 26.0;
@@ -165,6 +165,34 @@ TEST(NeighborList, PositionsOutsideTheBoxStillFindEveryPair) {
     const auto expect = brute_force_pairs(store, box, cutoff);
     EXPECT_EQ(listed_pairs(list, store), expect) << "strain " << strain;
     EXPECT_GT(expect.size(), 100u);
+  }
+}
+
+// The runs of cells list the pairs in the order the cells gave them (the run's bits depend on
+// it): a store in the box (runs) against the same spheres with one moved by a box length (the
+// fallback, every candidate's minimum image over the 27 cells), pair for pair, in boxes of 3 and
+// 6 cells per side, sheared.
+TEST(NeighborList, RunsOfCellsListThePairsInTheOrderOfTheCells) {
+  for (const double L : {11.5, 23.0}) {
+    const auto in_box = random_bidisperse_store(L < 20 ? 60 : 480, L, 11);
+    auto moved = in_box;
+    moved.position[5].x += L;
+    const engine::PairCutoff cutoff{0.5, 0.2};
+    engine::CellList cells;
+    cells.build(in_box.position, engine::LeesEdwardsBox(L, 0.0), cutoff.list_distance(1.4, 1.4));
+    ASSERT_EQ(cells.cells_per_side(), L < 20 ? 3 : 6);
+    for (double strain : {0.0, 0.37}) {
+      engine::LeesEdwardsBox box(L, 1e-3);
+      box.set_strain(strain);
+      engine::PairList runs, fallback;
+      runs.build(in_box, box, cutoff, 1.4);
+      fallback.build(moved, box, cutoff, 1.4);
+      ASSERT_GT(runs.size(), 20u);
+      EXPECT_EQ(runs.first(), fallback.first()) << "L " << L << " strain " << strain;
+      EXPECT_EQ(runs.second(), fallback.second()) << "L " << L << " strain " << strain;
+      EXPECT_EQ(runs.segment_start(), fallback.segment_start());
+      EXPECT_EQ(listed_pairs(runs, in_box), brute_force_pairs(in_box, box, cutoff));
+    }
   }
 }
 

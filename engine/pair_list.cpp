@@ -98,6 +98,16 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     const std::size_t at = out.size();
     std::size_t count = 0;
     std::uint32_t near = 0;
+    // Candidate j at squared distance d2, listed by i if `by_index` (lists_pair) and within the
+    // list distance; flagged near within the interaction range. Kept by advancing the count.
+    auto take = [&](std::uint32_t* kept, std::uint32_t j, double d2, bool by_index) {
+      const double rc = cutoff.list_distance(ai, p.radius[j]);
+      const double reach = rc - cutoff.skin;
+      const bool listed = by_index & (d2 < rc * rc), is_near = d2 < reach * reach;
+      kept[count] = j | (static_cast<std::uint32_t>(is_near) << 31);
+      count += static_cast<std::size_t>(listed);
+      near += static_cast<std::uint32_t>(listed & is_near);
+    };
     if (!cells_.brute_force() && cells_.all_in_box()) {
       // The cells as runs of contiguous cells, each with its particles' image (CellList::
       // candidate_runs: the same images and bits as the minimum image, 9 runs instead of 27
@@ -117,19 +127,12 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
       auto scan_run = [&](const CellList::CandidateRun& run, auto whole) {
         for (std::uint32_t q = run.from; q < run.to; ++q) {
           const std::uint32_t j = sorted[q];
-          const double rc = cutoff.list_distance(ai, p.radius[j]);
-          const double reach = rc - cutoff.skin;
           Vec3 d = ri - p.position[j];
           d.y -= run.y_shift;
           d.x -= run.x_offset;
           d.x -= run.x_shift;
           d.z -= run.z_shift;
-          const double d2 = norm2(d);
-          const bool by_index = decltype(whole)::value || lists_pair(i, j, n);
-          const bool listed = by_index & (d2 < rc * rc), is_near = d2 < reach * reach;
-          kept[count] = j | (static_cast<std::uint32_t>(is_near) << 31);
-          count += static_cast<std::size_t>(listed);
-          near += static_cast<std::uint32_t>(listed & is_near);
+          take(kept, j, norm2(d), decltype(whole)::value || lists_pair(i, j, n));
         }
       };
       for (std::size_t r = 0; r < nruns; ++r) {
@@ -151,13 +154,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     std::uint32_t* kept = out.data() + at;
     for (std::size_t q = 0; q < m; ++q) {
       const std::uint32_t j = candidates[q];
-      const double rc = cutoff.list_distance(ai, p.radius[j]);
-      const double reach = rc - cutoff.skin;
-      const double d2 = norm2(box.minimum_image(ri, p.position[j]).r);
-      const bool listed = lists_pair(i, j, n) & (d2 < rc * rc), is_near = d2 < reach * reach;
-      kept[count] = j | (static_cast<std::uint32_t>(is_near) << 31);
-      count += static_cast<std::size_t>(listed);
-      near += static_cast<std::uint32_t>(listed & is_near);
+      take(kept, j, norm2(box.minimum_image(ri, p.position[j]).r), lists_pair(i, j, n));
     }
     out.resize(at + count);
     return near;

@@ -96,23 +96,22 @@ void PairRanges::update(const PairList& pairs, std::size_t n_particles, std::siz
   } else if (ranges_ > 1) {
     find_cuts(pairs);
   } else {
-    cut_count_ = 0;
     cut_list_.clear();
   }
   shares_changed_ = false;
   revision_ = pairs.revision();
 }
 
-bool PairRanges::mark_if_cut(const PairList& pairs, std::size_t i, std::size_t finisher) {
+void PairRanges::mark_if_cut(const PairList& pairs, std::size_t i, std::size_t finisher) {
   // Incidence entries are in increasing pair order: a particle's pairs span its first and last,
   // and those in its home range (the range of its first) come first. A cut particle's later
   // entries are its records: each flags its side of its pair.
   const std::uint32_t* start = pairs.incident_start().data();
   const std::uint32_t* incident = pairs.incident().data();
-  if (start[i] == start[i + 1]) return false;
+  if (start[i] == start[i + 1]) return;
   const std::size_t lo = incident[start[i]] >> 1, hi = incident[start[i + 1] - 1] >> 1;
   const std::size_t home = range_of(lo);
-  if (home == range_of(hi)) return false;
+  if (home == range_of(hi)) return;
   std::uint32_t e = start[i];
   while ((incident[e] >> 1) < end(home)) ++e;
   record_from_[i] = e;
@@ -122,11 +121,9 @@ bool PairRanges::mark_if_cut(const PairList& pairs, std::size_t i, std::size_t f
   for (; e < start[i + 1]; ++e)
     pair_cut_[incident[e] >> 1] |= (incident[e] & 1U) ? kSecondIsCut : kFirstIsCut;
   cut_list_.push_back(static_cast<std::uint32_t>(i));
-  return true;
 }
 
 void PairRanges::find_cuts(const PairList& pairs) {
-  const auto& start = pairs.incident_start();
   assign_on_huge_pages(particle_cut_, n_, {});
   assign_on_huge_pages(record_from_, n_, {});
   assign_on_huge_pages(pair_cut_, npairs_, {});
@@ -134,9 +131,8 @@ void PairRanges::find_cuts(const PairList& pairs) {
   std::size_t finisher = 0;  // the range whose thread finishes particle i
   for (std::size_t i = 0; i < n_; ++i) {
     while (finisher + 1 < ranges_ && i >= particle_bounds_[finisher + 1]) ++finisher;
-    if (start[i] != start[i + 1]) mark_if_cut(pairs, i, finisher);
+    mark_if_cut(pairs, i, finisher);
   }
-  cut_count_ = cut_list_.size();
 }
 
 void PairRanges::move_cuts(const PairList& pairs) {
@@ -173,7 +169,6 @@ void PairRanges::move_cuts(const PairList& pairs) {
     mark_if_cut(pairs, i, finisher);
   }
   candidates_.clear();
-  cut_count_ = cut_list_.size();
 }
 
 }  // namespace densa::engine

@@ -64,7 +64,7 @@ class PairRanges {
   // another thread's (range's) pairs, which it then reads from that thread's cache; 0 when not
   // cut; nullptr when there is one range.
   const std::uint8_t* particle_cuts() const { return ranges_ > 1 ? particle_cut_.data() : nullptr; }
-  std::size_t cut_particles() const { return cut_count_; }
+  std::size_t cut_particles() const { return cut_list_.size(); }
   // Per particle (valid for cut ones): its first incidence entry outside its home range, where
   // its records begin.
   const std::uint32_t* records_from() const { return record_from_.data(); }
@@ -72,7 +72,7 @@ class PairRanges {
  private:
   std::size_t range_of(std::size_t k) const;
   // Flags particle i (finished by range `finisher`) and its records when it is cut.
-  bool mark_if_cut(const PairList& pairs, std::size_t i, std::size_t finisher);
+  void mark_if_cut(const PairList& pairs, std::size_t i, std::size_t finisher);
   // All cuts, from a pass over the store (a new list or range count).
   void find_cuts(const PairList& pairs);
   // The cuts after a move of the bounds alone (new shares): from the old cut particles and the
@@ -80,7 +80,7 @@ class PairRanges {
   // over the store took about as long as the drift.
   void move_cuts(const PairList& pairs);
 
-  std::size_t ranges_ = 0, npairs_ = 0, n_ = 0, cut_count_ = 0;
+  std::size_t ranges_ = 0, npairs_ = 0, n_ = 0;
   std::uint64_t revision_ = ~std::uint64_t{0};
   bool shares_changed_ = false;
   std::int64_t rebalances_ = 0;

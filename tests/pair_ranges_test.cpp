@@ -28,6 +28,20 @@ engine::PairList random_list(std::size_t n, double L, unsigned seed, engine::Par
   return list;
 }
 
+// 1500 spheres in a box of side 24, the store in cell order as the run keeps it
+// (Simulation::spatial_sort), and their pair list.
+engine::PairList sorted_list(engine::ParticleStore& store) {
+  const double L = 24.0;
+  random_list(1500, L, 5, store);
+  const engine::LeesEdwardsBox box(L, 0.0);
+  engine::CellList cells;
+  cells.build(store.position, box, 3.7);
+  store.permute(cells.sorted());
+  engine::PairList list;
+  list.build(store, box, engine::PairCutoff{0.5, 0.2}, 1.4);
+  return list;
+}
+
 TEST(PairRanges, CutParticlesAreThoseWhosePairsLieInTwoRanges) {
   engine::ParticleStore store;
   const engine::PairList list = random_list(600, 18.0, 7, store);
@@ -147,15 +161,8 @@ TEST(PairRanges, RebalanceMovesTheSharesTowardsTheSpeeds) {
 // New shares move the cuts with the bounds (PairRanges::move_cuts, not a pass over the store):
 // after every move, small or large, up or down, what a fresh split with the same shares finds.
 TEST(PairRanges, CutsMovedWithTheBoundsAreThoseOfAFreshSplit) {
-  const double L = 24.0;
   engine::ParticleStore store;
-  random_list(1500, L, 5, store);
-  const engine::LeesEdwardsBox box(L, 0.0);
-  engine::CellList cells;
-  cells.build(store.position, box, 3.7);
-  store.permute(cells.sorted());
-  engine::PairList list;
-  list.build(store, box, engine::PairCutoff{0.5, 0.2}, 1.4);
+  const engine::PairList list = sorted_list(store);
   const std::vector<std::vector<double>> moves[2] = {
       {{0.5, 0.5}, {0.48, 0.52}, {0.6, 0.4}, {0.1, 0.9}, {0.9, 0.1}, {0.5, 0.5}, {0.5001, 0.4999}},
       {{0.2, 0.3, 0.5}, {0.3, 0.3, 0.4}, {0.05, 0.9, 0.05}, {0.6, 0.1, 0.3}, {0.2, 0.3, 0.5}}};
@@ -248,15 +255,8 @@ TEST(PairRanges, FollowsARebuiltList) {
 // seam's pairs to a different range, so each thread sums the cut particles of one seam: both
 // halves of the store hold cut particles, in like numbers.
 TEST(PairRanges, EachHalfOfASortedStoreHoldsTheCutParticlesOfOneSeam) {
-  const double L = 24.0;
   engine::ParticleStore store;
-  random_list(1500, L, 5, store);
-  const engine::LeesEdwardsBox box(L, 0.0);
-  engine::CellList cells;
-  cells.build(store.position, box, 3.7);
-  store.permute(cells.sorted());
-  engine::PairList list;
-  list.build(store, box, engine::PairCutoff{0.5, 0.2}, 1.4);
+  const engine::PairList list = sorted_list(store);
   engine::PairRanges pr;
   pr.update(list, store.size(), 2);
   std::size_t cut[2] = {0, 0};

@@ -15,3 +15,11 @@ if(DENSA_OBJDUMP AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/prefetch_emitted_test.sh ${DENSA_OBJDUMP}
                    $<TARGET_FILE:densa_engine>)
 endif()
+
+# bench/compare_builds.sh, the paired A/B comparison of two builds (docs/performance.md).
+find_program(DENSA_TASKSET taskset)
+if(DENSA_TASKSET)
+  add_test(NAME CompareBuilds.SameBuildGivesARatioAndBadArgumentsExitWith2
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/compare_builds_test.sh
+                   ${PROJECT_SOURCE_DIR}/bench/compare_builds.sh $<TARGET_FILE:densa>)
+endif()

@@ -8,18 +8,18 @@
 #
 # STATE is anything `densa bench` takes: a checkpoint (the usual choice: every trial starts
 # from the same particles) or a case name (contact, full). -t sets the threads (default 1);
-# with 1 thread the trials are pinned to CPU -c (default 0), since a VM's vCPUs can differ in
-# speed by 1.5x. -r is the number of pairs (default 12), -p the particle-steps per trial
-# (default 4e6, about half a second here).
+# with 1 thread the trials are pinned to CPU -c (default: the first CPU this process may use),
+# since a VM's vCPUs can differ in speed by 1.5x. -r is the number of pairs (default 12), -p
+# the particle-steps per trial (default 4e6, about half a second here).
 #
 # Why pairs of short trials: on a shared or virtual machine the speed a core gives drifts by
 # 10-30 % within minutes (docs/performance.md). Two long runs, one per build, compare two
 # moments as much as two builds; two trials next to each other see nearly the same moment, so
 # the median of many such ratios is the builds' difference (docs/performance.md,
-# "Twenty-first session": 12 pairs resolved 2-3 % where four long runs could not).
+# "Twenty-first session": a build against itself read 0.997 and 0.999 with 12 pairs).
 set -euo pipefail
 
-threads=1 cpu=0 pairs=12 steps=4e6
+threads=1 cpu= pairs=12 steps=4e6
 usage() {
   sed -n '6,7p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
@@ -41,6 +41,8 @@ for bin in "$old" "$new"; do
   [[ -x $bin ]] || { echo "compare_builds: $bin is not an executable" >&2; exit 2; }
 done
 [[ $pairs =~ ^[1-9][0-9]*$ ]] || { echo "compare_builds: -r must be a positive integer" >&2; exit 2; }
+# The first CPU of this process's affinity list ("pid N's current affinity list: 0-3,8").
+[[ -n $cpu ]] || cpu=$(taskset -pc $$ | sed 's/.*: *//; s/[-,].*//')
 
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT

@@ -22,6 +22,11 @@ std::uint64_t next_revision() {
   return ++counter;
 }
 
+// How far j lies ahead of i in the store, cyclically: (j - i) mod n.
+inline std::size_t cyclic_ahead(std::size_t i, std::size_t j, std::size_t n) {
+  return j >= i ? j - i : j + n - i;
+}
+
 // Which of i and j lists the pair (each pair is listed once, in its owner's run): the one from
 // which the other lies less than half the store ahead, cyclically. Pairs inside the store's
 // index range go to the lower index; the pairs across the periodic boundary of the sort's
@@ -30,7 +35,7 @@ std::uint64_t next_revision() {
 // (docs/performance.md: the second thread summed every cut particle).
 // (Bitwise, not short-circuit: the search takes it without a branch.)
 bool lists_pair(std::size_t i, std::size_t j, std::size_t n) {
-  const std::size_t ahead = j >= i ? j - i : j + n - i, behind = n - ahead;  // (j - i) mod n
+  const std::size_t ahead = cyclic_ahead(i, j, n), behind = n - ahead;
   return (ahead != 0) & ((ahead < behind) | ((ahead == behind) & (i < j)));
 }
 
@@ -92,7 +97,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     // pair that i lists (lists_pair): with the store in cell order, about half the 27 cells.
     // Skipping them leaves the list as it was (nineteenth session).
     auto may_list = [&](std::uint32_t lowest, std::uint32_t highest) {
-      const std::size_t ahead = lowest >= i ? lowest - i : lowest + n - i;  // (lowest - i) mod n
+      const std::size_t ahead = cyclic_ahead(i, lowest, n);
       return !(2 * ahead > n && ahead + (highest - lowest) <= n);
     };
     const std::size_t at = out.size();
@@ -121,7 +126,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
       // A run wholly ahead of i, cyclically by less than half the store, is listed by i whole
       // (lists_pair): its candidates skip the test.
       auto wholly_listed = [&](std::uint32_t lowest, std::uint32_t highest) {
-        const std::size_t ahead = lowest >= i ? lowest - i : lowest + n - i;  // (lowest - i) mod n
+        const std::size_t ahead = cyclic_ahead(i, lowest, n);
         return ahead != 0 && 2 * (ahead + (highest - lowest)) < n;
       };
       auto scan_run = [&](const CellList::CandidateRun& run, auto whole) {

@@ -19,6 +19,7 @@
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
+#include "io/summary.hpp"
 
 namespace densa::app {
 
@@ -156,6 +157,7 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
                       {"load_imbalance", sim.forces().pair_load_imbalance()},
                       {"pair_shares", sim.forces().pair_shares()},
                       {"team_wait_share", waits.share()},
+                      {"team_waits", io::team_waits_json(waits)},
                       {"peak_rss_mib", peak_rss_mib()},
                       {"kernels",
                        {{"neighbor", now.neighbor - before.neighbor},

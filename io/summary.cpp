@@ -10,6 +10,14 @@
 
 namespace densa::io {
 
+nlohmann::json team_waits_json(const engine::TeamWaits& waits) {
+  return {{"after_opening", waits.after_opening},
+          {"after_pairs", waits.after_pairs},
+          {"at_end", waits.at_end},
+          {"team_seconds", waits.team_seconds},
+          {"share", waits.share()}};
+}
+
 SteadyWindow steady_window(const engine::Parameters& p,
                            const std::vector<engine::ThermoSample>& rows) {
   SteadyWindow w;
@@ -60,12 +68,7 @@ nlohmann::json make_summary(const engine::Parameters& p,
       {"load_imbalance", t.load_imbalance},
       {"pair_shares", t.pair_shares},
       {"pair_rebalances", t.pair_rebalances},
-      {"team_waits",
-       {{"after_opening", t.team_waits.after_opening},
-        {"after_pairs", t.team_waits.after_pairs},
-        {"at_end", t.team_waits.at_end},
-        {"team_seconds", t.team_waits.team_seconds},
-        {"share", t.team_waits.share()}}},
+      {"team_waits", team_waits_json(t.team_waits)},
       {"prefetch",
        {{"mode", t.prefetch}, {"partners", t.prefetch_partners}, {"records", t.prefetch_records}}},
       {"kernels",

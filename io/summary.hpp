@@ -16,6 +16,12 @@
 
 namespace densa::io {
 
+// The threads' waits for one another in the force pass (engine::TeamWaits), as summary.json's
+// timings.team_waits and `densa bench --json`'s team_waits give them: seconds after the opening
+// (the drift), after the pair pass and at the region's end, summed over the threads; the team's
+// seconds in the force regions; and the share of those that was waiting.
+nlohmann::json team_waits_json(const engine::TeamWaits& waits);
+
 struct RunTimings {
   std::int64_t steps = 0;  // steps taken by this process
   double loop_seconds = 0.0;

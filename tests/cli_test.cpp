@@ -143,6 +143,23 @@ TEST(Cli, BenchRunsFromACheckpointAndRefusesSetOnIt) {
   EXPECT_NE(j.find("\"n\": 300"), std::string::npos) << j;
   EXPECT_NE(j.find("\"threads\": 2"), std::string::npos) << j;
   EXPECT_NE(r.output.find("part-steps/s"), std::string::npos) << r.output;
+  // Each entry's waits, split as in summary.json: none on 1 thread; on 2, their parts add up to
+  // the share of the team's seconds.
+  const auto entries = nlohmann::json::parse(j);
+  ASSERT_EQ(entries.size(), 2u) << j;
+  for (const auto& e : entries) {
+    const auto& w = e.at("team_waits");
+    const double parts = w.at("after_opening").get<double>() + w.at("after_pairs").get<double>() +
+                         w.at("at_end").get<double>();
+    if (e.at("threads") == 1) {
+      EXPECT_EQ(w.at("team_seconds").get<double>(), 0.0) << e.dump();
+      EXPECT_EQ(parts, 0.0) << e.dump();
+    } else {
+      EXPECT_GT(w.at("team_seconds").get<double>(), 0.0) << e.dump();
+      EXPECT_NEAR(w.at("share").get<double>() * w.at("team_seconds").get<double>(), parts, 1e-9);
+      EXPECT_EQ(w.at("share").get<double>(), e.at("team_wait_share").get<double>());
+    }
+  }
   const auto bad = run_densa("bench " + ckpt + " --steps 5 --set system.n=1000");
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_NE(bad.output.find("--set"), std::string::npos) << bad.output;

@@ -26,7 +26,7 @@ void CellList::build(const std::vector<Vec3>& position, const LeesEdwardsBox& bo
   counting_sort(
       n, ncells, n,
       [&](std::size_t i, auto&& sink) { sink(cell_index_[i], static_cast<std::uint32_t>(i)); },
-      start_, sorted_);
+      start_, sorted_, sort_rows_);
 }
 
 }  // namespace densa::engine

@@ -93,6 +93,7 @@ class CellList {
   std::vector<std::uint32_t> cell_index_;
   std::vector<std::uint32_t> start_;
   std::vector<std::uint32_t> sorted_;
+  std::vector<std::uint32_t> sort_rows_;  // counting_sort's rows, kept between builds
 };
 
 // In the box, the cell x lies in (coord_in_box); outside it, wrapped.

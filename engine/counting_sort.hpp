@@ -25,20 +25,23 @@
 
 namespace densa::engine {
 
+//
+// `rows` is the caller's, kept from one sort to the next (threads x buckets + threads values):
+// a rebuild then allocates nothing once it has run at its size (twenty-second session: each
+// build mapped, faulted in and unmapped its temporaries, engine/huge_pages.hpp).
 template <class Entries>
 void counting_sort(std::size_t items, std::size_t buckets, std::size_t entries_total,
                    Entries&& entries, std::vector<std::uint32_t>& start,
-                   std::vector<std::uint32_t>& out) {
+                   std::vector<std::uint32_t>& out, std::vector<std::uint32_t>& rows) {
   resize_on_huge_pages(start, buckets + 1);
   resize_on_huge_pages(out, entries_total);
   const bool team = opens_team(items);
   const std::size_t threads = team ? static_cast<std::size_t>(omp_get_max_threads()) : 1;
-  // (freed at the end: at N = 10^6 the incidence's rows are 8 MB, against a budget of 1 KiB per
-  // particle)
-  std::vector<std::uint32_t> scratch(threads * buckets);
-  std::vector<std::uint32_t> share_total(threads, 0);
+  resize_on_huge_pages(rows, threads * buckets + threads);
+  std::uint32_t* const scratch = rows.data();
+  std::uint32_t* const share_total = scratch + threads * buckets;
   auto body = [&](std::size_t me, std::size_t nt, auto&& barrier) {
-    std::uint32_t* row = scratch.data() + me * buckets;
+    std::uint32_t* row = scratch + me * buckets;
     std::fill(row, row + buckets, 0u);
     const std::size_t item_from = items * me / nt, item_to = items * (me + 1) / nt;
     for (std::size_t k = item_from; k < item_to; ++k)

@@ -55,10 +55,14 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   // were random). The spring belongs to (first, second): stored oriented by place order.
   // Each thread takes the springs of a share of the old pairs and sorts them; the sorted shares
   // are merged (the keys are unique: the same result for any number of threads).
-  using Carried = std::pair<std::uint64_t, Vec3>;
+  // The temporaries are the list's scratch_, emptied but kept from one build to the next.
+  using Carried = BuildScratch::Carried;
   auto by_key = [](const Carried& a, const Carried& b) { return a.first < b.first; };
   const std::size_t old_pairs = i_.size();
-  std::vector<std::vector<Carried>> carried_by(static_cast<std::size_t>(omp_get_max_threads()));
+  const auto max_threads = static_cast<std::size_t>(omp_get_max_threads());
+  auto& carried_by = scratch_.carried_by;
+  if (carried_by.size() < max_threads) carried_by.resize(max_threads);
+  for (auto& share : carried_by) share.clear();
 #pragma omp parallel if (opens_team(old_pairs))
   {
     const auto team = static_cast<std::size_t>(omp_get_num_threads());
@@ -71,13 +75,15 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     }
     std::sort(mine.begin(), mine.end(), by_key);
   }
-  std::vector<Carried> carried = std::move(carried_by[0]);
+  std::vector<Carried>& carried = scratch_.carried;
+  std::vector<Carried>& merged = scratch_.merged;
+  carried.assign(carried_by[0].begin(), carried_by[0].end());
   for (std::size_t t = 1; t < carried_by.size(); ++t) {
     if (carried_by[t].empty()) continue;
-    std::vector<Carried> merged(carried.size() + carried_by[t].size());
+    merged.resize(carried.size() + carried_by[t].size());
     std::merge(carried.begin(), carried.end(), carried_by[t].begin(), carried_by[t].end(),
                merged.begin(), by_key);
-    carried = std::move(merged);
+    carried.swap(merged);
   }
 
   const std::size_t n = p.size();
@@ -173,7 +179,11 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   // (every particle's counts are written by the search)
   resize_on_huge_pages(count_, n);
   resize_on_huge_pages(far_count_, n);
-  std::vector<std::vector<std::uint32_t>> found(static_cast<std::size_t>(omp_get_max_threads()));
+  auto& found = scratch_.found;
+  auto& candidates_of = scratch_.candidates;
+  if (found.size() < max_threads) found.resize(max_threads);
+  if (candidates_of.size() < max_threads) candidates_of.resize(max_threads);
+  for (auto& partners : found) partners.clear();
   std::size_t chunks = 1;
   std::exception_ptr failure;
 #pragma omp parallel if (n >= kParallelThreshold)
@@ -183,7 +193,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
 #pragma omp single
     chunks = team;
     try {
-      std::vector<std::uint32_t> candidates;
+      std::vector<std::uint32_t>& candidates = candidates_of[me];
       std::vector<std::uint32_t>& out = found[me];
       for (std::size_t i = n * me / team; i < n * (me + 1) / team; ++i) {
         const std::size_t from = out.size();
@@ -234,13 +244,12 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
       }
     }
   }
-  found = {};
 
   // Every new pair's spring: the carried one, or zero. The carried springs of the pairs whose
   // lower place is a are carried[carried_from[a] .. carried_from[a + 1]) (the keys are sorted,
   // lower place first): a pair looks through those few instead of searching them all (a binary
   // search per pair was a tenth of a build, twentieth session).
-  std::vector<std::uint32_t> carried_from;
+  std::vector<std::uint32_t>& carried_from = scratch_.carried_from;
   if (!carried.empty()) {
     carried_from.resize(n + 1);
     const std::size_t nc = carried.size();
@@ -266,7 +275,17 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     history_[k] = xi;
   }
   build_incidence(n);
+  if (scratch_.bytes() > kKeptScratchBytes) scratch_ = BuildScratch{};
   ++builds_;
+}
+
+std::size_t PairList::BuildScratch::bytes() const {
+  auto of = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t total = of(carried) + of(merged) + of(carried_from) + of(sort_rows);
+  for (const auto& share : carried_by) total += of(share);
+  for (const auto& list : found) total += of(list);
+  for (const auto& list : candidates) total += of(list);
+  return total;
 }
 
 void PairList::remap(const std::vector<std::uint32_t>& order) {
@@ -290,7 +309,7 @@ void PairList::build_incidence(std::size_t n) {
         sink(i_[k], static_cast<std::uint32_t>(2 * k));
         sink(j_[k], static_cast<std::uint32_t>(2 * k + 1));
       },
-      incident_start_, incident_);
+      incident_start_, incident_, scratch_.sort_rows);
 }
 
 void PairList::assign(std::vector<std::uint32_t> i, std::vector<std::uint32_t> j,

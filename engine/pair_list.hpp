@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "engine/cell_list.hpp"
@@ -80,6 +81,26 @@ class PairList {
   std::vector<std::uint32_t> incident_start_, incident_;
   std::vector<std::uint32_t> count_, far_count_;
   std::vector<std::size_t> segment_start_{0, 0, 0};
+  // build()'s temporaries, emptied and refilled by every build but kept between builds, so that
+  // a rebuild allocates nothing once the list has reached its size. (Every allocation of 128 KiB
+  // or more is a mapping of its own, engine/huge_pages.hpp: each rebuild mapped, faulted in and
+  // unmapped its temporaries, and the unmaps' TLB shootdowns interrupted the other thread. At
+  // F_a = 10 with every sphere active, rebuilt every 30-40 steps, the rebuilds took 19 % of the
+  // 2-thread time at N = 10^4, and 10.5-10.7 % with the temporaries kept: twenty-second session.)
+  // Kept up to kKeptScratchBytes only: at N = 10^6 they are some 60 MB, which the budget of 1 KiB
+  // per particle cannot spare (peak RSS 974 against 944 MB), while their mapping costs a build
+  // of that size little.
+  static constexpr std::size_t kKeptScratchBytes = std::size_t{16} << 20;
+  struct BuildScratch {
+    using Carried = std::pair<std::uint64_t, Vec3>;  // pair_key, the spring
+    std::vector<std::vector<Carried>> carried_by;    // per thread, sorted
+    std::vector<Carried> carried, merged;            // all carried springs, sorted by key
+    std::vector<std::uint32_t> carried_from;         // per lower place, its first entry
+    std::vector<std::vector<std::uint32_t>> found, candidates;  // per thread
+    std::vector<std::uint32_t> sort_rows;                       // counting_sort's rows
+    std::size_t bytes() const;  // what the vectors hold (their capacities)
+  };
+  BuildScratch scratch_;
   std::int64_t builds_ = 0;
   std::uint64_t revision_ = 0;
 };

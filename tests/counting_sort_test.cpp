@@ -36,6 +36,7 @@ std::vector<std::vector<Entry>> random_items(std::size_t items, std::size_t buck
 
 TEST(CountingSort, MatchesAStableSortWithOneTwoOrThreeThreads) {
   const int threads_before = omp_get_max_threads();
+  std::vector<std::uint32_t> rows;  // kept across every sort below
   for (std::size_t items : {0u, 5u, 300u, 10007u}) {
     for (std::size_t buckets : {1u, 13u, 4096u}) {
       const auto input = random_items(items, buckets, 17 * items + buckets);
@@ -47,12 +48,15 @@ TEST(CountingSort, MatchesAStableSortWithOneTwoOrThreeThreads) {
       for (int threads : {1, 2, 3}) {
         omp_set_num_threads(threads);
         std::vector<std::uint32_t> start, out;
+        // The rows are the caller's and come dirty from the sorts before (other sizes, other
+        // thread counts), as a rebuild's do.
+        rows.resize(rows.size() + 7, 0xdeadbeefu);
         engine::counting_sort(
             items, buckets, flat.size(),
             [&](std::size_t k, auto&& sink) {
               for (const Entry& e : input[k]) sink(e.bucket, e.value);
             },
-            start, out);
+            start, out, rows);
         const auto what = testing::Message() << items << " items, " << buckets << " buckets, "
                                              << threads << " threads";
         ASSERT_EQ(start.size(), buckets + 1) << what;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <tuple>
 
 #include "engine/cell_list.hpp"
 #include "engine/pair_list.hpp"
@@ -270,6 +271,54 @@ TEST(NeighborList, ContactHistorySurvivesRebuildsAndReordering) {
   const bool now_first_is_zero = store.id[list.first()[0]] == 0;
   const double sign = first_is_zero == now_first_is_zero ? 1.0 : -1.0;
   EXPECT_NEAR(list.history()[0].y, sign * 1e-3, 1e-18);
+}
+
+// A list keeps its build's temporaries from one build to the next (PairList::BuildScratch): a
+// rebuild from them, left over from other stores, sizes, springs and thread counts, gives the
+// list, order and springs that a list built once from the same old pairs gives.
+TEST(NeighborList, ARebuildFromKeptTemporariesEqualsAFreshBuild) {
+  const double L = 19.0;
+  const engine::PairCutoff cutoff{0.5, 0.2};
+  const int threads_before = omp_get_max_threads();
+  engine::PairList kept;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> spring(-1e-3, 1e-3);
+  std::size_t compared = 0;
+  for (const auto& [n, seed, threads] : {std::tuple{1000u, 11u, 2}, std::tuple{600u, 12u, 1},
+                                         std::tuple{1200u, 13u, 3}, std::tuple{1000u, 14u, 2}}) {
+    const auto store = random_bidisperse_store(n, L, seed);
+    engine::LeesEdwardsBox box(L, 1e-3);
+    box.set_strain(0.1 * seed);
+    omp_set_num_threads(threads);
+    // The old list of this store, with springs on a third of its pairs, for both to carry.
+    engine::PairList old;
+    old.build(store, box, cutoff, 1.4);
+    for (std::size_t k = 0; k < old.size(); k += 3)
+      old.history()[k] = Vec3{spring(rng), spring(rng), spring(rng)};
+    // Both take the old pairs and springs through assign, then build: the fresh list with no
+    // temporaries yet, the kept one with those of the builds before (other stores).
+    engine::PairList fresh;
+    fresh.assign(old.first(), old.second(), old.history(), store.size(), old.builds());
+    fresh.build(store, box, cutoff, 1.4);
+    kept.assign(old.first(), old.second(), old.history(), store.size(), old.builds());
+    kept.build(store, box, cutoff, 1.4);
+    ASSERT_GT(kept.size(), 1000u);
+    EXPECT_EQ(kept.first(), fresh.first()) << n;
+    EXPECT_EQ(kept.second(), fresh.second()) << n;
+    EXPECT_EQ(kept.segment_start(), fresh.segment_start()) << n;
+    EXPECT_EQ(kept.incident(), fresh.incident()) << n;
+    EXPECT_EQ(kept.incident_start(), fresh.incident_start()) << n;
+    std::size_t springs = 0;
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      const Vec3 a = kept.history()[k], b = fresh.history()[k];
+      ASSERT_TRUE(a.x == b.x && a.y == b.y && a.z == b.z) << n << " pair " << k;
+      springs += a.x != 0.0;
+    }
+    EXPECT_GT(springs, kept.size() / 4) << n;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4u);
+  omp_set_num_threads(threads_before);
 }
 
 }  // namespace

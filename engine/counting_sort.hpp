@@ -25,7 +25,6 @@
 
 namespace densa::engine {
 
-//
 // `rows` is the caller's, kept from one sort to the next (threads x buckets + threads values):
 // a rebuild then allocates nothing once it has run at its size (twenty-second session: each
 // build mapped, faulted in and unmapped its temporaries, engine/huge_pages.hpp).

@@ -77,7 +77,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   }
   std::vector<Carried>& carried = scratch_.carried;
   std::vector<Carried>& merged = scratch_.merged;
-  carried.assign(carried_by[0].begin(), carried_by[0].end());
+  carried.swap(carried_by[0]);  // thread 0's share, without a copy (emptied by the next build)
   for (std::size_t t = 1; t < carried_by.size(); ++t) {
     if (carried_by[t].empty()) continue;
     merged.resize(carried.size() + carried_by[t].size());

@@ -7,19 +7,15 @@
 #include <vtkNew.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
-#include <csignal>
-#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <thread>
+
+#include <fmt/format.h>
 
 #include "engine/errors.hpp"
+#include "io/vtu_probe.hpp"
 #include "io/vtu_screen.hpp"
 
 namespace fs = std::filesystem;
@@ -67,56 +63,25 @@ void parse(vtkXMLUnstructuredGridReader* reader, ErrorCapture* errors, const fs:
   reader->Update();
 }
 
-// VTK 9.1's XML reader trusts the file: the fuzzers keep finding inputs that pass every check
-// of io/vtu_screen and still crash it (null dereferences, std::terminate from inside the
-// parser; docs/reliability.md). So the file is parsed first in a forked child with no output;
-// only a child that finishes cleanly lets this process parse it. A crash, an abort or a parse
-// that takes longer than `limit` becomes "false". (Without fork(), the screen alone stands.)
-bool parses_in_a_probe(const fs::path& file, std::chrono::seconds limit) {
-  std::fflush(stdout);
-  std::fflush(stderr);
-  const pid_t pid = fork();
-  if (pid < 0) return true;
-  if (pid == 0) {
-    const int null = open("/dev/null", O_WRONLY);
-    if (null >= 0) {
-      dup2(null, STDOUT_FILENO);
-      dup2(null, STDERR_FILENO);
-    }
-    // The child ends here whatever VTK does: an exception out of the parser (std::length_error
-    // on some files) must not unwind into the parent's code and run it in this process.
-    int code = 0;
-    try {
-      vtkNew<vtkXMLUnstructuredGridReader> reader;
-      vtkNew<ErrorCapture> errors;
-      parse(reader, errors, file);
-    } catch (...) {
-      code = 1;
-    }
-    _exit(code);  // no destructors, no atexit handlers of the parent's state
-  }
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  int status = 0;
-  while (true) {
-    const pid_t done = waitpid(pid, &status, WNOHANG);
-    if (done == pid) return WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (done < 0) return true;  // not our child any more (a SIGCHLD handler reaped it)
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      return false;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-}
-
 }  // namespace
 
 vtkSmartPointer<vtkUnstructuredGrid> read_vtu(const fs::path& file) {
   require_readable(file);
-  if (!parses_in_a_probe(file, std::chrono::seconds(60)))
-    throw InputError("cannot read " + file.string() +
-                     ": VTK's reader crashes on it (damaged or not written by densa or ParaView)");
+  std::error_code ec;
+  const auto limit = vtu_probe_limit(fs::file_size(file, ec));
+  switch (probe_vtu(file, limit)) {
+    case VtuProbe::parses:
+      break;
+    case VtuProbe::crashes:
+      throw InputError(
+          "cannot read " + file.string() +
+          ": VTK's reader crashes on it (damaged or not written by densa or ParaView)");
+    case VtuProbe::too_slow:
+      throw InputError(
+          fmt::format("cannot read {}: VTK's reader takes more than {:.1f} s on it "
+                      "(damaged or not written by densa or ParaView)",
+                      file.string(), std::chrono::duration<double>(limit).count()));
+  }
   vtkNew<vtkXMLUnstructuredGridReader> reader;
   vtkNew<ErrorCapture> errors;
   parse(reader, errors, file);

@@ -23,6 +23,15 @@ constexpr std::array<std::string_view, 12> kTypes = {"Int8",    "Int16",   "Int3
 constexpr double kMaxCount = 268435456.0;  // 2^28 points, cells, tuples or components
 constexpr std::uint64_t kMaxBlock = 1ULL << 30;
 
+// The most a compressed byte can expand to: deflate codes a 258-byte match in at least 2 bits
+// (zlib's FAQ: 1032:1); an LZ4 sequence adds at most 255 bytes of match per extra byte.
+// LZMA has no such bound (0: not checked).
+std::uint64_t max_expansion(std::string_view compressor) {
+  if (compressor == "vtkZLibDataCompressor") return 1032;
+  if (compressor == "vtkLZ4DataCompressor") return 256;
+  return 0;
+}
+
 struct Attribute {
   std::size_t element;  // position of the element's '<'
   std::string_view tag, name, value;
@@ -74,6 +83,7 @@ void screen_vtu(std::string_view file, const std::string& source) {
   const auto attrs = attributes(xml);
   std::vector<double> offsets;
   bool wide = false, compressed = false;
+  std::string_view compressor;
   std::vector<std::size_t> typed;  // arrays with a type attribute
   for (const auto& [element, tag, name, value] : attrs) {
     if ((tag == "DataArray" || tag == "Array") && name == "type") {
@@ -85,7 +95,10 @@ void screen_vtu(std::string_view file, const std::string& source) {
       refuse(fmt::format("{}=\"{}\" is out of range", name, value));
     if (name == "offset") offsets.push_back(number(value));
     if (name == "header_type") wide = value == "UInt64";
-    if (name == "compressor") compressed = !value.empty();
+    if (name == "compressor") {
+      compressed = !value.empty();
+      compressor = value;
+    }
   }
   // Every element is a known structural one or a typed array: VTK takes any child of
   // FieldData/PointData/CellData as an array and dereferences a null one if it has no type.
@@ -159,10 +172,25 @@ void screen_vtu(std::string_view file, const std::string& source) {
     // An empty array is [0, block size, 0]; no blocks but a last block of data makes VTK read
     // a block table that is not there (SIGSEGV in vtkXMLDataParser::ReadBlock).
     if (first == 0 && last != 0) refuse("an appended array declares data but no blocks");
+    // The blocks follow the table: together they fit in the file, and none inflates to more
+    // than its compressor can produce. VTK allocates and clears each block's declared size
+    // before it inflates it: a 671 MB block from 16 compressed bytes took 15 s under ASan (a
+    // timeout in the twenty-second session's CI fuzz run).
+    const std::uint64_t expansion = max_expansion(compressor);
+    std::uint64_t packed = (3 + first) * word;  // the header, then the compressed blocks
     for (std::uint64_t b = 0; b < first; ++b) {
       std::uint64_t size = 0;
       if (!read_word(at + (3 + b) * word, size) || size > bytes)
         refuse("an appended array declares a compressed block larger than the file");
+      packed += size;
+      if (packed > bytes - at)
+        refuse("an appended array's compressed blocks run past the end of the file");
+      const std::uint64_t inflated = b + 1 == first && last != 0 ? last : block;
+      if (expansion != 0 && inflated > expansion * size)
+        refuse(
+            fmt::format("an appended array declares a block of {} bytes from {} compressed "
+                        "bytes, more than {} can inflate to",
+                        inflated, size, compressor));
     }
   }
 }

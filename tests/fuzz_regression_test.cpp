@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +19,7 @@
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
+#include "io/vtu_probe.hpp"
 #include "io/vtu_reader.hpp"
 #include "io/vtu_screen.hpp"
 #include "render/load_scene.hpp"
@@ -376,6 +379,54 @@ TEST(FuzzRegression, VtuWithAStrayByteBeforeTheAppendedDataIsRefused) {
                         "the appended data does not start with '_'");
 }
 
+// vtu crash-04c3cd80 (twenty-second session's CI fuzz run, a timeout; found again locally in a
+// minute): the zlib header of one array declares a last block of 671 088 648 bytes from 16
+// compressed bytes. VTK allocates and clears the declared size before inflating (15 s under
+// ASan, in the probe and again in the parse). Deflate inflates a byte to at most 1032.
+TEST(FuzzRegression, VtuBlockInflatingPastWhatZlibCanIsRefused) {
+  expect_screen_refuses("crash-04c3cd80-block-inflating-past-zlib.vtu",
+                        "a block of 671088648 bytes from 16 compressed bytes, more than "
+                        "vtkZLibDataCompressor can inflate to");
+}
+
+// The first array's zlib header ([blocks, block size, last block size, compressed sizes], UInt64
+// words right after the '_') edited to say its one block holds almost the whole appended data:
+// each size alone fits in the file, the block and its header together do not.
+TEST(FuzzRegression, VtuCompressedBlocksRunningPastTheFileAreRefused) {
+  std::string text = slurp(corpus("contacts_zlib.vtu"));
+  ASSERT_NE(text.find("header_type=\"UInt64\""), std::string::npos);
+  const std::size_t data = text.find('_', text.find("<AppendedData")) + 1;
+  const std::uint64_t bytes = text.size() - data;
+  std::uint64_t blocks = 0;
+  std::memcpy(&blocks, text.data() + data, 8);
+  ASSERT_EQ(blocks, 1u);
+  EXPECT_NO_THROW(io::screen_vtu(text, "good.vtu"));
+  const std::uint64_t too_long = bytes - 8;
+  std::memcpy(text.data() + data + 24, &too_long, 8);
+  try {
+    io::screen_vtu(text, "edited.vtu");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("compressed blocks run past the end of the file"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// The probe tells a good file, one VTK crashes on and one it takes too long on apart. A limit of
+// 0 ms cannot be met by any parse (the first check comes right after fork()); the child is
+// killed and reaped.
+TEST(FuzzRegression, VtuProbeSortsGoodCrashingAndSlowParses) {
+  const fs::path good = corpus("contacts_zlib.vtu");
+  EXPECT_EQ(io::probe_vtu(good, io::vtu_probe_limit(fs::file_size(good))), io::VtuProbe::parses);
+  EXPECT_EQ(
+      io::probe_vtu(corpus("crash-b64hdr01-inline-block-count-2e61.vtu"), std::chrono::seconds(60)),
+      io::VtuProbe::crashes);
+  EXPECT_EQ(io::probe_vtu(good, std::chrono::milliseconds(0)), io::VtuProbe::too_slow);
+  EXPECT_EQ(io::vtu_probe_limit(0), std::chrono::milliseconds(1000));
+  EXPECT_EQ(io::vtu_probe_limit(150'000'000), std::chrono::milliseconds(151'000));
+}
+
 TEST(FuzzRegression, VtuScreenAcceptsWhatDensaWrites) {
   for (const char* f : {"contacts_zlib.vtu", "particles_zlib.vtu", "box_zlib.vtu",
                         "contacts_ascii.vtu", "contacts_empty_zlib.vtu"})
@@ -391,7 +442,8 @@ TEST(FuzzRegression, RenderRefusesTheVtuCrashInputs) {
         "crash-efd2e0e7-zero-block-size.vtu", "crash-ca5acf77-array-without-type.vtu",
         "crash-1c4e7857-unknown-element.vtu", "crash-4f5567cd-data-but-no-blocks.vtu",
         "crash-11de5280-duplicate-array-name.vtu",
-        "crash-1b8f3dba-compression-header-length-error.vtu"}) {
+        "crash-1b8f3dba-compression-header-length-error.vtu",
+        "crash-04c3cd80-block-inflating-past-zlib.vtu"}) {
     fs::copy_file(corpus(f), dir / "contacts_000000.vtu", fs::copy_options::overwrite_existing);
     EXPECT_THROW(render::load_scene(dir / "contacts_000000.vtu"), InputError) << f;
   }

@@ -15,8 +15,9 @@ namespace densa::io {
 // Throws densa::InputError (naming `source`) if the VTK XML text `file` has an array without a
 // type or of a type VTK does not know, a count above 2^28, or an appended-data header whose sizes
 // exceed what the file holds (compressed blocks and raw arrays) or 1 GiB (an uncompressed block),
-// blocks of 0 bytes, or a zlib/LZ4 block declared larger than its compressed bytes can inflate to. Appended headers are checked for encoding="raw" (what densa and ParaView
-// write); base64-encoded appended or inline data is left to VTK.
+// blocks of 0 bytes, or a zlib/LZ4 block declared larger than its compressed bytes can inflate to.
+// Appended headers are checked for encoding="raw" (what densa and ParaView write); base64-encoded
+// appended or inline data is left to VTK.
 void screen_vtu(std::string_view file, const std::string& source);
 
 }  // namespace densa::io

@@ -62,12 +62,12 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   const auto max_threads = static_cast<std::size_t>(omp_get_max_threads());
   auto& carried_by = scratch_.carried_by;
   if (carried_by.size() < max_threads) carried_by.resize(max_threads);
-  for (auto& share : carried_by) share.clear();
+  for (auto& share : carried_by) share.value.clear();
 #pragma omp parallel if (opens_team(old_pairs))
   {
     const auto team = static_cast<std::size_t>(omp_get_num_threads());
     const auto me = static_cast<std::size_t>(omp_get_thread_num());
-    std::vector<Carried>& mine = carried_by[me];
+    std::vector<Carried>& mine = carried_by[me].value;
     for (std::size_t k = old_pairs * me / team; k < old_pairs * (me + 1) / team; ++k) {
       const Vec3& xi = history_[k];
       if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0)
@@ -77,12 +77,13 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   }
   std::vector<Carried>& carried = scratch_.carried;
   std::vector<Carried>& merged = scratch_.merged;
-  carried.swap(carried_by[0]);  // thread 0's share, without a copy (emptied by the next build)
+  carried.swap(
+      carried_by[0].value);  // thread 0's share, without a copy (emptied by the next build)
   for (std::size_t t = 1; t < carried_by.size(); ++t) {
-    if (carried_by[t].empty()) continue;
-    merged.resize(carried.size() + carried_by[t].size());
-    std::merge(carried.begin(), carried.end(), carried_by[t].begin(), carried_by[t].end(),
-               merged.begin(), by_key);
+    const std::vector<Carried>& share = carried_by[t].value;
+    if (share.empty()) continue;
+    merged.resize(carried.size() + share.size());
+    std::merge(carried.begin(), carried.end(), share.begin(), share.end(), merged.begin(), by_key);
     carried.swap(merged);
   }
 
@@ -183,7 +184,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   auto& candidates_of = scratch_.candidates;
   if (found.size() < max_threads) found.resize(max_threads);
   if (candidates_of.size() < max_threads) candidates_of.resize(max_threads);
-  for (auto& partners : found) partners.clear();
+  for (auto& partners : found) partners.value.clear();
   std::size_t chunks = 1;
   std::exception_ptr failure;
 #pragma omp parallel if (n >= kParallelThreshold)
@@ -193,8 +194,8 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
 #pragma omp single
     chunks = team;
     try {
-      std::vector<std::uint32_t>& candidates = candidates_of[me];
-      std::vector<std::uint32_t>& out = found[me];
+      std::vector<std::uint32_t>& candidates = candidates_of[me].value;
+      std::vector<std::uint32_t>& out = found[me].value;
       for (std::size_t i = n * me / team; i < n * (me + 1) / team; ++i) {
         const std::size_t from = out.size();
         const std::uint32_t near = visit(i, candidates, out);
@@ -224,7 +225,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   resize_on_huge_pages(j_, npairs);
 #pragma omp parallel for schedule(static) if (n >= kParallelThreshold)
   for (std::size_t c = 0; c < chunks; ++c) {
-    const std::uint32_t* next = found[c].data();
+    const std::uint32_t* next = found[c].value.data();
     const std::size_t lo = n * c / chunks, hi = n * (c + 1) / chunks;
     std::size_t near_at = 0, far_at = 0;
     for (std::size_t i = lo; i < hi; ++i) {
@@ -282,9 +283,9 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
 std::size_t PairList::BuildScratch::bytes() const {
   auto of = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t total = of(carried) + of(merged) + of(carried_from) + of(sort_rows);
-  for (const auto& share : carried_by) total += of(share);
-  for (const auto& list : found) total += of(list);
-  for (const auto& list : candidates) total += of(list);
+  for (const auto& share : carried_by) total += of(share.value);
+  for (const auto& list : found) total += of(list.value);
+  for (const auto& list : candidates) total += of(list.value);
   return total;
 }
 

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/cache_line.hpp"
 #include "engine/cell_list.hpp"
 #include "engine/lees_edwards_box.hpp"
 #include "engine/particle_store.hpp"
@@ -93,12 +94,14 @@ class PairList {
   static constexpr std::size_t kKeptScratchBytes = std::size_t{16} << 20;
   struct BuildScratch {
     using Carried = std::pair<std::uint64_t, Vec3>;  // pair_key, the spring
-    std::vector<std::vector<Carried>> carried_by;    // per thread, sorted
-    std::vector<Carried> carried, merged;            // all carried springs, sorted by key
-    std::vector<std::uint32_t> carried_from;         // per lower place, its first entry
-    std::vector<std::vector<std::uint32_t>> found, candidates;  // per thread
-    std::vector<std::uint32_t> sort_rows;                       // counting_sort's rows
-    std::size_t bytes() const;  // what the vectors hold (their capacities)
+    // The per-thread vectors each on lines of their own (engine/cache_line.hpp).
+    using PerThread = OnItsOwnLines<std::vector<std::uint32_t>>;
+    std::vector<OnItsOwnLines<std::vector<Carried>>> carried_by;  // per thread, sorted
+    std::vector<Carried> carried, merged;      // all carried springs, sorted by key
+    std::vector<std::uint32_t> carried_from;   // per lower place, its first entry
+    std::vector<PerThread> found, candidates;  // per thread
+    std::vector<std::uint32_t> sort_rows;      // counting_sort's rows
+    std::size_t bytes() const;                 // what the vectors hold (their capacities)
   };
   BuildScratch scratch_;
   std::int64_t builds_ = 0;

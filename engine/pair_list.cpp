@@ -77,8 +77,8 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   }
   std::vector<Carried>& carried = scratch_.carried;
   std::vector<Carried>& merged = scratch_.merged;
-  carried.swap(
-      carried_by[0].value);  // thread 0's share, without a copy (emptied by the next build)
+  // Thread 0's share, without a copy (emptied by the next build).
+  carried.swap(carried_by[0].value);
   for (std::size_t t = 1; t < carried_by.size(); ++t) {
     const std::vector<Carried>& share = carried_by[t].value;
     if (share.empty()) continue;

@@ -4,6 +4,7 @@
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,6 +20,13 @@ VtuProbe probe_vtu(const std::filesystem::path& file, std::chrono::milliseconds 
   const pid_t pid = fork();
   if (pid < 0) return VtuProbe::parses;
   if (pid == 0) {
+    // A crash ends the child at once, without a core file. densa installs no signal handlers,
+    // but a host may have (a sanitizer, libFuzzer): theirs printed a symbolised report and
+    // wrote files from the child, which took the fuzzer's probes 0.7-1.4 s, either side of
+    // the limit (docs/reliability.md, #8g).
+    for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(sig, SIG_DFL);
+    const rlimit no_core{0, 0};
+    setrlimit(RLIMIT_CORE, &no_core);
     const int null = open("/dev/null", O_WRONLY);
     if (null >= 0) {
       dup2(null, STDOUT_FILENO);

@@ -1,12 +1,14 @@
 // Every input the fuzzers (fuzz/, docs/reliability.md) found to crash, hit undefined behaviour
 // or let the wrong exception escape, reduced to what it shows. The raw inputs also stay in the
 // seed corpora (fuzz/corpus/<target>/crash-*), which CI replays on every run.
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -425,6 +427,34 @@ TEST(FuzzRegression, VtuProbeSortsGoodCrashingAndSlowParses) {
   EXPECT_EQ(io::probe_vtu(good, std::chrono::milliseconds(0)), io::VtuProbe::too_slow);
   EXPECT_EQ(io::vtu_probe_limit(0), std::chrono::milliseconds(1000));
   EXPECT_EQ(io::vtu_probe_limit(150'000'000), std::chrono::milliseconds(151'000));
+}
+
+// The probe's child dies of its crash by the signal's default action: a handler of the host
+// process (a sanitizer's, libFuzzer's) does not run in it. Here the test's own handlers would
+// leave a file behind if they ran in the child. crash-f07619c2 (twenty-third session, local
+// fuzz run) passes the screen and makes VTK 9.1 dereference a null pointer (SIGSEGV): a
+// VTKFile of type "UnstrucPieceGrid" with an inline base64 array and no header_type.
+fs::path g_marker;  // where the handler writes (set before it is installed)
+extern "C" void mark_and_exit(int) {
+  const int fd = ::open(g_marker.c_str(), O_WRONLY | O_CREAT, 0644);
+  if (fd >= 0) ::close(fd);
+  ::_exit(1);
+}
+TEST(FuzzRegression, VtuProbeChildDiesWithoutTheHostsCrashHandlers) {
+  const testing_support::ScratchDir scratch("densa_vtu_probe_signals_");
+  g_marker = scratch.path / "handler_ran";
+  struct sigaction mark {
+  }, old_segv{}, old_abrt{};
+  mark.sa_handler = mark_and_exit;
+  sigemptyset(&mark.sa_mask);
+  ASSERT_EQ(sigaction(SIGSEGV, &mark, &old_segv), 0);
+  ASSERT_EQ(sigaction(SIGABRT, &mark, &old_abrt), 0);
+  const io::VtuProbe result = io::probe_vtu(
+      corpus("crash-f07619c2-null-dereference-past-the-screen.vtu"), std::chrono::seconds(60));
+  sigaction(SIGSEGV, &old_segv, nullptr);
+  sigaction(SIGABRT, &old_abrt, nullptr);
+  EXPECT_EQ(result, io::VtuProbe::crashes);
+  EXPECT_FALSE(fs::exists(g_marker)) << "a crash handler of the host ran in the probe's child";
 }
 
 TEST(FuzzRegression, VtuScreenAcceptsWhatDensaWrites) {

@@ -443,8 +443,10 @@ extern "C" void mark_and_exit(int) {
 TEST(FuzzRegression, VtuProbeChildDiesWithoutTheHostsCrashHandlers) {
   const testing_support::ScratchDir scratch("densa_vtu_probe_signals_");
   g_marker = scratch.path / "handler_ran";
-  struct sigaction mark {
-  }, old_segv{}, old_abrt{};
+  struct sigaction mark;
+  struct sigaction old_segv;
+  struct sigaction old_abrt;
+  std::memset(&mark, 0, sizeof mark);
   mark.sa_handler = mark_and_exit;
   sigemptyset(&mark.sa_mask);
   ASSERT_EQ(sigaction(SIGSEGV, &mark, &old_segv), 0);

@@ -80,8 +80,9 @@ struct BenchArgs {
   std::int64_t steps = 2000;
   std::int64_t warmup = 200;
   double particle_steps = 0.0;  // > 0: the timed steps of each case are this over its N
-  int rounds = 1;        // the whole list of cases and thread counts, this many times in turn
-  bool per_cpu = false;  // each 1-thread entry once on every CPU of the process, pinned there
+  int rounds = 1;           // the whole list of cases and thread counts, this many times in turn
+  bool per_cpu = false;     // each 1-thread entry once on every CPU of the process, pinned there
+  bool per_thread = false;  // a line per thread of a team under its entry: its parts' times
   std::string json;
 };
 
@@ -126,6 +127,7 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
   sim.reset_load_balance();
   const engine::KernelTimers before = sim.timers();
   const engine::TeamWaits waits_before = sim.forces().team_waits();
+  const std::vector<engine::ThreadPhases> phases_before = sim.forces().thread_phases();
   const auto builds_before = sim.neighbor_builds();
   const double strain0 = sim.strain();
   const double t0 = omp_get_wtime();
@@ -158,6 +160,8 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
                       {"pair_shares", sim.forces().pair_shares()},
                       {"team_wait_share", waits.share()},
                       {"team_waits", io::team_waits_json(waits)},
+                      {"thread_phases", io::thread_phases_json(sim.forces().thread_phases(),
+                                                               phases_before, threads)},
                       {"peak_rss_mib", peak_rss_mib()},
                       {"kernels",
                        {{"neighbor", now.neighbor - before.neighbor},
@@ -213,6 +217,20 @@ double median(std::vector<double> v) {
 
 // After several rounds (or pinned entries), per entry: the median speed and its spread over the
 // rounds, and the medians of the ratios of bench_ratios().
+// Under an entry of a team (--per-thread): each thread's microseconds per step in the drift, the
+// pair pass and the particle pass, and its waits after each (engine::ThreadPhases).
+void print_thread_phases(const nlohmann::json& entry, double steps) {
+  const auto& threads = entry["thread_phases"];
+  for (std::size_t t = 0; t < threads.size(); ++t) {
+    auto us = [&](const char* key) { return 1e6 * threads[t][key].get<double>() / steps; };
+    std::cout << fmt::format(
+        "  thread {}, us per step: drift {:.1f}, pairs {:.1f}, particles {:.1f}; waits after the "
+        "drift {:.1f}, after the pairs {:.1f}, at the end {:.1f}\n",
+        t, us("opening"), us("pairs"), us("particles"), us("wait_after_opening"),
+        us("wait_after_pairs"), us("wait_at_end"));
+  }
+}
+
 void print_round_summary(const std::vector<std::string>& cases,
                          const std::vector<std::unique_ptr<engine::Simulation>>& sims,
                          const std::vector<BenchEntry>& entries,
@@ -314,6 +332,7 @@ int run_bench(const BenchArgs& args) {
             summary ? fmt::format(" | {:>5} {:>3}", round + 1,
                                   e.cpu >= 0 ? std::to_string(e.cpu) : "all")
                     : "");
+        if (args.per_thread) print_thread_phases(j, j["steps"].get<double>());
         std::cout.flush();
         speed[static_cast<std::size_t>(round)].push_back(
             j["particle_steps_per_second"].get<double>());
@@ -360,6 +379,9 @@ void register_bench_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--per-cpu", args->per_cpu,
                 "run each 1-thread entry once on every CPU the process may use, pinned to it; "
                 "the summary gives each multi-thread entry's ratio to their sum");
+  cmd->add_flag("--per-thread", args->per_thread,
+                "under each entry of several threads, a line per thread: its microseconds per "
+                "step in the drift, the pair pass and the particle pass, and its waits");
   cmd->add_option("--json", args->json, "also write the results as JSON");
   cmd->callback([args, &exit_code]() { exit_code = run_bench(*args); });
 }

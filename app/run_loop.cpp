@@ -161,6 +161,7 @@ int run_loop(RunContext& ctx) {
 
   const engine::KernelTimers timers_before = sim.timers();
   const engine::TeamWaits waits_before = sim.forces().team_waits();
+  const std::vector<engine::ThreadPhases> phases_before = sim.forces().thread_phases();
   const std::int64_t step_before = sim.step_count();
   const std::int64_t builds_before = sim.neighbor_builds();
   const double t_start = omp_get_wtime();
@@ -199,6 +200,7 @@ int run_loop(RunContext& ctx) {
   t.neighbor_builds = sim.neighbor_builds() - builds_before;
   t.load_imbalance = sim.forces().pair_load_imbalance();
   t.team_waits = sim.forces().team_waits().since(waits_before);
+  t.thread_phases = io::thread_phases_json(sim.forces().thread_phases(), phases_before, t.threads);
   t.pair_shares = sim.forces().pair_shares();
   t.pair_rebalances = sim.forces().pair_rebalances();
   t.prefetch = p.run.prefetch;

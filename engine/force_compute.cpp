@@ -118,8 +118,11 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
       if (teamed) waited = omp_get_wtime() - from;
     };
     mine.wait_after_opening = mine.wait_after_pairs = 0.0;
+    mine.opening_seconds = mine.pair_seconds = mine.particle_seconds = 0.0;
     if (opening) {
+      const double opening_from = teamed ? omp_get_wtime() : 0.0;
       opening->run(omp_get_thread_num(), omp_get_num_threads());
+      if (teamed) mine.opening_seconds = omp_get_wtime() - opening_from;
       timed_wait(mine.wait_after_opening);
 #pragma omp master
       t_opened = omp_get_wtime();
@@ -146,6 +149,7 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
     }
     const double busy = omp_get_wtime() - busy_from;
     thread_pair_seconds_[me] += busy;
+    mine.pair_seconds = busy;
     // One range per thread (the whole team): the busy time is that range's.
     if (static_cast<std::size_t>(omp_get_num_threads()) == ranges_.ranges())
       balance_window_.record(me, busy);
@@ -153,12 +157,16 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
     timed_wait(mine.wait_after_pairs);
 #pragma omp master
     t1 = omp_get_wtime();
+    const double particles_from = teamed ? omp_get_wtime() : 0.0;
 
     // ---- particle pass (engine/particle_pass.cpp) ------------------------------------------
     const bool thread_finite = particle_pass(p, pairs, box, activity, time, half_kick, detail, me,
                                              static_cast<std::size_t>(omp_get_num_threads()));
     mine.finite = thread_finite;
-    if (teamed) mine.done_at = omp_get_wtime();
+    if (teamed) {
+      mine.done_at = omp_get_wtime();
+      mine.particle_seconds = mine.done_at - particles_from;
+    }
   };
   if (thread_result_.size() < nthreads) thread_result_.resize(nthreads);
   int team_size = 1;
@@ -172,11 +180,21 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
     }
     const double region_to = omp_get_wtime();
     if (team_size > 1) {
+      if (thread_phases_.size() < static_cast<std::size_t>(team_size))
+        thread_phases_.resize(static_cast<std::size_t>(team_size));
       for (int r = 0; r < team_size; ++r) {
         const ThreadResult& result = thread_result_[static_cast<std::size_t>(r)];
+        const double at_end = std::max(0.0, region_to - result.done_at);
         team_waits_.after_opening += result.wait_after_opening;
         team_waits_.after_pairs += result.wait_after_pairs;
-        team_waits_.at_end += std::max(0.0, region_to - result.done_at);
+        team_waits_.at_end += at_end;
+        ThreadPhases& phases = thread_phases_[static_cast<std::size_t>(r)];
+        phases.opening += result.opening_seconds;
+        phases.pairs += result.pair_seconds;
+        phases.particles += result.particle_seconds;
+        phases.wait_after_opening += result.wait_after_opening;
+        phases.wait_after_pairs += result.wait_after_pairs;
+        phases.wait_at_end += at_end;
       }
       team_waits_.team_seconds += team_size * (region_to - region_from);
     }

@@ -111,6 +111,8 @@ class ForceCompute {
   // What the threads of the force pass's teams spent waiting for one another (TeamWaits), since
   // the ForceCompute was made.
   const TeamWaits& team_waits() const { return team_waits_; }
+  // Per thread of the team, its time in each part of the pass (empty until a team ran).
+  const std::vector<ThreadPhases>& thread_phases() const { return thread_phases_; }
 
   double pair_seconds = 0.0;
   double reduce_seconds = 0.0;
@@ -158,9 +160,11 @@ class ForceCompute {
     double max_overlap = 0.0;
     bool finite = true;
     double wait_after_opening = 0.0, wait_after_pairs = 0.0;
+    double opening_seconds = 0.0, pair_seconds = 0.0, particle_seconds = 0.0;
     double done_at = 0.0;  // when the thread's part of the pass ended
   };
   TeamWaits team_waits_;
+  std::vector<ThreadPhases> thread_phases_;
   std::vector<ThreadResult> thread_result_;
 };
 

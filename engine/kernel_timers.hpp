@@ -31,4 +31,22 @@ struct TeamWaits {
   }
 };
 
+// One thread's time in each part of the force pass's parallel region, in seconds summed over
+// the evaluations: its drift (the opening), its pair pass and its particle pass, and its three
+// waits (as in TeamWaits). Recorded in a team only. Where the load imbalance and the team's waits
+// say how much the threads lost, these say which thread was late in which part
+// (docs/performance.md, twenty-fourth session).
+struct ThreadPhases {
+  double opening = 0.0, pairs = 0.0, particles = 0.0;
+  double wait_after_opening = 0.0, wait_after_pairs = 0.0, wait_at_end = 0.0;
+  ThreadPhases since(const ThreadPhases& before) const {
+    return {opening - before.opening,
+            pairs - before.pairs,
+            particles - before.particles,
+            wait_after_opening - before.wait_after_opening,
+            wait_after_pairs - before.wait_after_pairs,
+            wait_at_end - before.wait_at_end};
+  }
+};
+
 }  // namespace densa::engine

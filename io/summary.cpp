@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "engine/block_average.hpp"
@@ -16,6 +17,23 @@ nlohmann::json team_waits_json(const engine::TeamWaits& waits) {
           {"at_end", waits.at_end},
           {"team_seconds", waits.team_seconds},
           {"share", waits.share()}};
+}
+
+nlohmann::json thread_phases_json(const std::vector<engine::ThreadPhases>& now,
+                                  const std::vector<engine::ThreadPhases>& before, int team) {
+  nlohmann::json threads = nlohmann::json::array();
+  const std::size_t size = team > 1 ? std::min(now.size(), static_cast<std::size_t>(team)) : 0;
+  for (std::size_t t = 0; t < size; ++t) {
+    const engine::ThreadPhases d =
+        now[t].since(t < before.size() ? before[t] : engine::ThreadPhases{});
+    threads.push_back({{"opening", d.opening},
+                       {"pairs", d.pairs},
+                       {"particles", d.particles},
+                       {"wait_after_opening", d.wait_after_opening},
+                       {"wait_after_pairs", d.wait_after_pairs},
+                       {"wait_at_end", d.wait_at_end}});
+  }
+  return threads;
 }
 
 SteadyWindow steady_window(const engine::Parameters& p,
@@ -69,6 +87,7 @@ nlohmann::json make_summary(const engine::Parameters& p,
       {"pair_shares", t.pair_shares},
       {"pair_rebalances", t.pair_rebalances},
       {"team_waits", team_waits_json(t.team_waits)},
+      {"thread_phases", t.thread_phases},
       {"prefetch",
        {{"mode", t.prefetch}, {"partners", t.prefetch_partners}, {"records", t.prefetch_records}}},
       {"kernels",

@@ -21,6 +21,11 @@ namespace densa::io {
 // (the drift), after the pair pass and at the region's end, summed over the threads; the team's
 // seconds in the force regions; and the share of those that was waiting.
 nlohmann::json team_waits_json(const engine::TeamWaits& waits);
+// Each thread's time in the parts of the force pass (engine::ThreadPhases), seconds: an array
+// with one object per thread of a team of `team` (opening, pairs, particles, wait_after_opening,
+// wait_after_pairs, wait_at_end); empty for one thread. `now` minus `before`, thread by thread.
+nlohmann::json thread_phases_json(const std::vector<engine::ThreadPhases>& now,
+                                  const std::vector<engine::ThreadPhases>& before, int team);
 
 struct RunTimings {
   std::int64_t steps = 0;  // steps taken by this process
@@ -32,7 +37,8 @@ struct RunTimings {
   std::vector<double> pair_shares;   // each thread's share of the pair list at the end
   std::int64_t pair_rebalances = 0;  // how often those shares were moved (PairRanges)
   engine::TeamWaits team_waits;      // the threads' waits for one another in the force pass
-  std::string prefetch = "auto";     // run.prefetch, and what it did at the last step:
+  nlohmann::json thread_phases = nlohmann::json::array();  // thread_phases_json
+  std::string prefetch = "auto";  // run.prefetch, and what it did at the last step:
   bool prefetch_partners = false, prefetch_records = false;
   engine::KernelTimers kernels;
   double particle_steps_per_second() const {

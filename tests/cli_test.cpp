@@ -113,6 +113,7 @@ TEST(Cli, ShortRunWritesThermoSummaryAndCheckpoint) {
   ASSERT_EQ(shares.size(), 2u);
   EXPECT_NEAR(shares[0] + shares[1], 1.0, 1e-12);
   EXPECT_TRUE(summary.at("timings").at("pair_rebalances").is_number_integer());
+  EXPECT_EQ(summary.at("timings").at("thread_phases").size(), 2u);
   // And what the two threads spent waiting for each other (engine::TeamWaits).
   EXPECT_NE(r.output.find("Threads waiting for one another: "), std::string::npos) << r.output;
   const auto& waits = summary.at("timings").at("team_waits");
@@ -137,12 +138,14 @@ TEST(Cli, BenchRunsFromACheckpointAndRefusesSetOnIt) {
   const auto ckpt = (out / "checkpoint.bin").string();
   const auto json = dir / "bench.json";
   const auto r =
-      run_densa("bench " + ckpt + " --threads 1 2 --steps 20 --warmup 2 --json " + json.string());
+      run_densa("bench " + ckpt + " --threads 1 2 --steps 20 --warmup 2 --per-thread --json " +
+                json.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string j = testing_support::read_file(json);
   EXPECT_NE(j.find("\"n\": 300"), std::string::npos) << j;
   EXPECT_NE(j.find("\"threads\": 2"), std::string::npos) << j;
   EXPECT_NE(r.output.find("part-steps/s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("thread 1, us per step: drift "), std::string::npos) << r.output;
   // Each entry's waits, split as in summary.json: none on 1 thread; on 2, their parts add up to
   // the share of the team's seconds.
   const auto entries = nlohmann::json::parse(j);
@@ -154,10 +157,21 @@ TEST(Cli, BenchRunsFromACheckpointAndRefusesSetOnIt) {
     if (e.at("threads") == 1) {
       EXPECT_EQ(w.at("team_seconds").get<double>(), 0.0) << e.dump();
       EXPECT_EQ(parts, 0.0) << e.dump();
+      EXPECT_TRUE(e.at("thread_phases").empty()) << e.dump();
     } else {
       EXPECT_GT(w.at("team_seconds").get<double>(), 0.0) << e.dump();
       EXPECT_NEAR(w.at("share").get<double>() * w.at("team_seconds").get<double>(), parts, 1e-9);
       EXPECT_EQ(w.at("share").get<double>(), e.at("team_wait_share").get<double>());
+      // Per thread, its parts' times (engine::ThreadPhases): its waits are the team's, split.
+      const auto& threads = e.at("thread_phases");
+      ASSERT_EQ(threads.size(), 2u) << e.dump();
+      for (const char* wait : {"after_opening", "after_pairs", "at_end"}) {
+        const std::string key = std::string("wait_") + wait;
+        EXPECT_NEAR(threads[0].at(key).get<double>() + threads[1].at(key).get<double>(),
+                    w.at(wait).get<double>(), 1e-9)
+            << key;
+      }
+      for (const auto& t : threads) EXPECT_GT(t.at("pairs").get<double>(), 0.0) << e.dump();
     }
   }
   const auto bad = run_densa("bench " + ckpt + " --steps 5 --set system.n=1000");

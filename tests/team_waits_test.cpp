@@ -27,6 +27,37 @@ TEST(TeamWaits, NoneWithOneThread) {
   EXPECT_EQ(w.team_seconds, 0.0);
   EXPECT_EQ(w.total(), 0.0);
   EXPECT_EQ(w.share(), 0.0);
+  EXPECT_TRUE(sim.forces().thread_phases().empty());
+}
+
+// Each thread's parts (engine::ThreadPhases): with 95 % of the pairs, thread 0's pair pass is the
+// long one and thread 1 waits after it; every thread's parts and waits fit in the team's time.
+TEST(TeamWaits, EachThreadsPartsShowWhichThreadWasLate) {
+  omp_set_num_threads(2);
+  engine::Simulation sim(system_of(2000));
+  const engine::TeamWaits before = sim.forces().team_waits();
+  const std::vector<engine::ThreadPhases> phases_before = sim.forces().thread_phases();
+  sim.set_pair_shares({0.95, 0.05});
+  sim.run_steps(15);
+  const std::vector<engine::ThreadPhases>& now = sim.forces().thread_phases();
+  ASSERT_EQ(now.size(), 2u);
+  const engine::TeamWaits w = sim.forces().team_waits().since(before);
+  engine::ThreadPhases t[2];
+  for (std::size_t r = 0; r < 2; ++r)
+    t[r] = now[r].since(r < phases_before.size() ? phases_before[r] : engine::ThreadPhases{});
+  EXPECT_GT(t[0].pairs, 5.0 * t[1].pairs);
+  EXPECT_GT(t[1].wait_after_pairs, 0.5 * t[0].pairs);
+  EXPECT_LT(t[0].wait_after_pairs, t[1].wait_after_pairs);
+  EXPECT_NEAR(t[0].wait_after_pairs + t[1].wait_after_pairs, w.after_pairs, 1e-9);
+  EXPECT_NEAR(t[0].wait_after_opening + t[1].wait_after_opening, w.after_opening, 1e-9);
+  EXPECT_NEAR(t[0].wait_at_end + t[1].wait_at_end, w.at_end, 1e-9);
+  for (const engine::ThreadPhases& p : t) {
+    EXPECT_GT(p.opening, 0.0);
+    EXPECT_GT(p.particles, 0.0);
+    const double all = p.opening + p.pairs + p.particles + p.wait_after_opening +
+                       p.wait_after_pairs + p.wait_at_end;
+    EXPECT_LE(all, 0.5 * w.team_seconds * 1.001);
+  }
 }
 
 TEST(TeamWaits, TheThreadWithTheSmallShareWaitsAfterThePairPass) {

@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -170,12 +171,16 @@ int run_loop(RunContext& ctx) {
   try {
     observe(true);
     while (sim.step_count() < total_steps) {
-      // Only the steps whose stress or contact network is read record the pair detail.
-      const std::int64_t next = sim.step_count() + 1;
+      // The steps up to the next one observe() reads, in one batch (Simulation::run_steps: each
+      // step's particle pass opens the next); only a step whose stress or contact network is
+      // read records the pair detail.
+      const std::int64_t now = sim.step_count();
+      std::int64_t next = total_steps;
+      for (const std::int64_t k : {k_thermo, k_vtk, k_render, k_ckpt, k_corr})
+        if (k > 0) next = std::min(next, (now / k + 1) * k);
       auto due_at = [&](std::int64_t k) { return k > 0 && next % k == 0; };
-      sim.set_pair_detail(due_at(k_thermo) || due_at(k_vtk) || due_at(k_render) ||
-                          next >= total_steps);
-      sim.step();
+      sim.run_steps(next - now,
+                    due_at(k_thermo) || due_at(k_vtk) || due_at(k_render) || next >= total_steps);
       observe(false);
     }
   } catch (const PhysicsError& e) {

@@ -18,44 +18,38 @@ Drift::Drift(ParticleStore& particles, const PairRanges& ranges, const SizeClass
              std::vector<ThreadResult>& results, std::function<bool(double)> needs_rebuild)
     : p_(particles),
       ranges_(ranges),
-      classes_(classes),
-      box_(box),
-      half_(0.5 * dt),
-      dt_(dt),
-      rate_(shear_rate),
+      kernel_(kernel(particles, classes, box, dt, shear_rate)),
       results_(results),
       needs_rebuild_(std::move(needs_rebuild)) {}
 
+DriftKernel Drift::kernel(ParticleStore& p, const SizeClasses& classes, const LeesEdwardsBox& box,
+                          double dt, double shear_rate) {
+  DriftKernel k;
+  k.position = p.position.data();
+  k.velocity = p.velocity.data();
+  k.omega = p.omega.data();
+  k.displacement = p.displacement.data();
+  k.force = p.force.data();
+  k.torque = p.torque.data();
+  k.type = p.type.data();
+  k.box = box;
+  k.dt = dt;
+  k.rate = shear_rate;
+  // The kicks' factors dt/2m and dt/2I per size class (SizeClasses).
+  const double half = 0.5 * dt;
+  for (int c = 0; c < 2; ++c) {
+    k.kick_of[c] = half / classes.mass[c];
+    k.spin_kick_of[c] = half / classes.inertia[c];
+  }
+  return k;
+}
+
 void Drift::run(int thread, int team) {
   const std::size_t n = p_.size();
-  Vec3* position = p_.position.data();
-  Vec3* velocity = p_.velocity.data();
-  Vec3* omega = p_.omega.data();
-  Vec3* displacement = p_.displacement.data();
-  const Vec3* force = p_.force.data();
-  const Vec3* torque = p_.torque.data();
-  const std::int32_t* type = p_.type.data();
-  const LeesEdwardsBox box = box_;
-  const double dt = dt_, rate = rate_;
-  // The kicks' factors dt/2m and dt/2I per size class (SizeClasses).
-  const double kick_of[2] = {half_ / classes_.mass[0], half_ / classes_.mass[1]};
-  const double spin_kick_of[2] = {half_ / classes_.inertia[0], half_ / classes_.inertia[1]};
+  const DriftKernel drift = kernel_;  // a local copy: its fields stay in registers
+  Vec3* position = drift.position;
   double disp2 = 0.0;
   bool ok = true;
-  auto drift = [&](std::size_t i) __attribute__((always_inline)) {
-    const int cls = type[i] & 1;
-    velocity[i] += kick_of[cls] * force[i];
-    omega[i] += spin_kick_of[cls] * torque[i];
-    // Non-affine displacement (for the skin criterion): (u - rate y x) dt.
-    Vec3 na = velocity[i];
-    na.x -= rate * position[i].y;
-    displacement[i] += dt * na;
-    disp2 = std::max(disp2, norm2(displacement[i]));
-    position[i] += dt * velocity[i];
-    box.wrap(position[i], velocity[i]);
-    const Vec3 r = position[i], u = velocity[i];
-    ok &= std::isfinite(r.x + r.y + r.z + u.x + u.y + u.z);  // no branch: & not &&
-  };
   const auto me = static_cast<std::size_t>(thread), size = static_cast<std::size_t>(team);
   // Each thread drifts the particles it finishes in the force pass (PairRanges; those of the
   // last pass unless the shares moved): it wrote their forces and velocities, and its pair
@@ -68,10 +62,10 @@ void Drift::run(int thread, int team) {
         // pass: their lines are asked back a few particles ahead of the stores (2 threads,
         // measured per trial: +1-2.5 % at N = 10^3 and 10^4; docs/performance.md).
         if (i + kPositionsAhead < n) prefetch_for_write(position + i + kPositionsAhead);
-        drift(i);
+        drift(i, disp2, ok);
       }
   } else {
-    for (std::size_t i = n * me / size; i < n * (me + 1) / size; ++i) drift(i);
+    for (std::size_t i = n * me / size; i < n * (me + 1) / size; ++i) drift(i, disp2, ok);
   }
   results_[me].max_disp2 = disp2;
   results_[me].finite = ok;
@@ -82,11 +76,13 @@ bool Drift::proceed(int team) const {
   return all.finite && !needs_rebuild_(all.max_disp2);
 }
 
-Drift::ThreadResult Drift::combined(int team) const {
+Drift::ThreadResult Drift::combined(int team) const { return combined(results_, team); }
+
+Drift::ThreadResult Drift::combined(const std::vector<ThreadResult>& results, int team) {
   ThreadResult all;
   for (int t = 0; t < team; ++t) {
-    all.max_disp2 = std::max(all.max_disp2, results_[static_cast<std::size_t>(t)].max_disp2);
-    all.finite = all.finite && results_[static_cast<std::size_t>(t)].finite;
+    all.max_disp2 = std::max(all.max_disp2, results[static_cast<std::size_t>(t)].max_disp2);
+    all.finite = all.finite && results[static_cast<std::size_t>(t)].finite;
   }
   return all;
 }

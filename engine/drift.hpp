@@ -1,14 +1,12 @@
-// The opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"), for every particle:
-//   u += dt/2 F/m,  w += dt/2 T/I,  r += dt u  (wrapped through the Lees–Edwards box; m and I
-//   of the particle's size class),
-// and the non-affine displacement (u - rate y x) dt that the skin criterion adds up. It runs on
-// each thread of the force pass's team before the pair pass (a ForceCompute::Opening), so that a
-// step opens one parallel region (Simulation::step).
+// The opening half kick and drift of velocity Verlet for every particle (engine/drift_kernel.hpp
+// for one). It runs on each thread of the force pass's team before the pair pass (a
+// ForceCompute::Opening), so that a step opens one parallel region (Simulation::step).
 #pragma once
 
 #include <functional>
 #include <vector>
 
+#include "engine/drift_kernel.hpp"
 #include "engine/force_compute.hpp"
 #include "engine/lees_edwards_box.hpp"
 #include "engine/pair_ranges.hpp"
@@ -19,12 +17,8 @@ namespace densa::engine {
 
 class Drift final : public ForceCompute::Opening {
  public:
-  // Each thread's largest squared non-affine displacement since the list was built, and whether
-  // its positions and velocities are all numbers: one cache line each.
-  struct alignas(64) ThreadResult {
-    double max_disp2 = 0.0;
-    bool finite = true;
-  };
+  // Each thread's skin criterion and health (DriftResult).
+  using ThreadResult = DriftResult;
   // needs_rebuild(max_disp2): whether the pair list must be rebuilt before the forces.
   // `results` holds at least one entry per thread of the team. `classes`: the store's masses and
   // moments of inertia per size class (ForceCompute::size_classes()).
@@ -40,13 +34,15 @@ class Drift final : public ForceCompute::Opening {
   bool proceed(int team) const override;
   // The team's results combined.
   ThreadResult combined(int team) const;
+  static ThreadResult combined(const std::vector<ThreadResult>& results, int team);
+  // The per-particle kernel, for store `particles` and the box at the drift's end.
+  static DriftKernel kernel(ParticleStore& particles, const SizeClasses& classes,
+                            const LeesEdwardsBox& box, double dt, double shear_rate);
 
  private:
   ParticleStore& p_;
   const PairRanges& ranges_;
-  const SizeClasses& classes_;
-  const LeesEdwardsBox box_;
-  const double half_, dt_, rate_;
+  const DriftKernel kernel_;
   std::vector<ThreadResult>& results_;
   std::function<bool(double)> needs_rebuild_;
 };

@@ -33,6 +33,15 @@ double ForceCompute::pair_load_imbalance() const {
   return used > 1 ? worst / (sum / used) - 1.0 : 0.0;
 }
 
+void ForceCompute::prepare(const ParticleStore& p, const PairList& pairs) {
+  // Pair constants depend only on the two size classes: a 2x2 table, refreshed when the pair
+  // list is rebuilt.
+  if (table_build_ != pairs.builds()) {
+    refresh_constants(p);
+    table_build_ = pairs.builds();
+  }
+}
+
 void ForceCompute::refresh_constants(const ParticleStore& p) {
   // One radius, mass and inertia per size class (the bidisperse model of SPEC §1): the pair
   // table depends on the radii, the passes over particles read all three per class.
@@ -84,12 +93,7 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
                             double dt, double half_kick, bool detail) {
   const double t0 = omp_get_wtime();
   pair_forces_.resize(pairs.size(), detail);
-  // Pair constants depend only on the two size classes: a 2x2 table, refreshed when the pair
-  // list is rebuilt.
-  if (table_build_ != pairs.builds()) {
-    refresh_constants(p);
-    table_build_ = pairs.builds();
-  }
+  prepare(p, pairs);
   const std::size_t nthreads = static_cast<std::size_t>(omp_get_max_threads());
   if (thread_pair_seconds_.size() < nthreads) thread_pair_seconds_.resize(nthreads, 0.0);
 
@@ -204,6 +208,11 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
   opening_seconds = t_opened - t0;
   opening_team = team_size;
   if (opening && !opening->proceed(team_size)) return false;
+  if (closing_) {
+    closing_team_ = team_size;
+    closing_ = nullptr;
+    closing_results_ = nullptr;
+  }
   for (int r = 0; r < team_size; ++r) {
     const ThreadResult& result = thread_result_[static_cast<std::size_t>(r)];
     max_overlap = std::max(max_overlap, result.max_overlap);

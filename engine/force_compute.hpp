@@ -16,6 +16,7 @@
 
 #include "engine/activity.hpp"
 #include "engine/balance_window.hpp"
+#include "engine/drift_kernel.hpp"
 #include "engine/kernel_timers.hpp"
 #include "engine/lees_edwards_box.hpp"
 #include "engine/pair_forces.hpp"
@@ -69,6 +70,17 @@ class ForceCompute {
   double opening_seconds = 0.0;
   int opening_team = 1;  // how many threads ran the last opening
 
+  // The next evaluation that runs its particle pass also takes, for each particle right after its
+  // closing half kick, the opening half kick and drift of the following step (`drift`, with the
+  // box at that step's time), each thread into results[thread]; closing_team() then says how
+  // many threads did. One evaluation only (Simulation::run_steps; docs/performance.md,
+  // twenty-fourth session). `drift` and `results` must outlive it.
+  void close_with(const DriftKernel* drift, DriftResult* results) {
+    closing_ = drift;
+    closing_results_ = results;
+  }
+  int closing_team() const { return closing_team_; }
+
   const PairForces& pair_forces() const { return pair_forces_; }
   // The contact part of pair k's force at the last evaluation (k touching: state has
   // kPairContact), from the positions and the updated spring, exactly as the step applied it.
@@ -78,6 +90,9 @@ class ForceCompute {
   // The store's size classes as of the last neighbour build (refreshed with the pair constants;
   // an InputError there when a class holds two radii, masses or moments of inertia).
   const SizeClasses& size_classes() const { return classes_; }
+  // Refreshes the size classes and the pair constants if `pairs` was rebuilt since (every
+  // evaluation does it first; a drift that reads the masses before one, too).
+  void prepare(const ParticleStore& particles, const PairList& pairs);
   const LubricationModel& lubrication_model() const { return lubrication_; }
   bool lubrication_enabled() const { return lubrication_on_; }
   PrefetchMode prefetch() const { return prefetch_; }
@@ -165,6 +180,9 @@ class ForceCompute {
   };
   TeamWaits team_waits_;
   std::vector<ThreadPhases> thread_phases_;
+  const DriftKernel* closing_ = nullptr;  // close_with()
+  DriftResult* closing_results_ = nullptr;
+  int closing_team_ = 1;
   std::vector<ThreadResult> thread_result_;
 };
 

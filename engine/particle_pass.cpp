@@ -65,6 +65,13 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
     kick_of[c] = half_kick / classes_.mass[c];
     spin_kick_of[c] = half_kick / classes_.inertia[c];
   }
+  // The next step's opening half kick and drift, inside a batch of steps (close_with): a local
+  // copy, whose fields stay in registers.
+  const bool next_drift = closing_ != nullptr;
+  DriftKernel drift;
+  if (next_drift) drift = *closing_;
+  double disp2 = 0.0;
+  bool moved_finite = true;
   // Each thread finishes the particles its pair ranges list first, whose sums it holds.
   bool thread_finite = true;
   for (std::size_t range = me; range < ranges_.ranges(); range += team)
@@ -121,13 +128,22 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
       f += p.external_force[i];
       p.force[i] = f;
       p.torque[i] = t;
+      thread_finite &= std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
       // Closing half kick of velocity Verlet (SPEC §1 "Dynamics"), while f and t are at hand.
-      if (half_kick > 0.0) {
+      if (next_drift) {
+        // And the next step's opening half kick and drift, from the kicked velocity and spin in
+        // registers. The positions the other thread read near the seams are asked back for
+        // writing, as the drift does (engine/drift.cpp).
+        if (particle_cut && i + kSharedLinesAhead < n)
+          prefetch_for_write(&p.position[i + kSharedLinesAhead]);
+        drift.take(i, p.velocity[i] + kick_of[cls] * f, p.omega[i] + spin_kick_of[cls] * t, f, t,
+                   disp2, moved_finite);
+      } else if (half_kick > 0.0) {
         p.velocity[i] += kick_of[cls] * f;
         p.omega[i] += spin_kick_of[cls] * t;
       }
-      thread_finite &= std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
     }
+  if (next_drift) closing_results_[me] = DriftResult{disp2, moved_finite};
   return thread_finite;
 }
 

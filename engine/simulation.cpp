@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "engine/drift.hpp"
+#include "engine/drift_kernel.hpp"
 #include "engine/errors.hpp"
 #include "engine/packing.hpp"
 #include "engine/prefetch.hpp"
@@ -258,38 +259,81 @@ void Simulation::throw_non_finite_motion() const {
   throw PhysicsError(fmt::format("non-finite motion at step {} after the drift", step_));
 }
 
-void Simulation::step() {
+void Simulation::step() { advance(false); }
+
+void Simulation::run_steps(std::int64_t n, bool detail_at_end) {
+  const bool detail = pair_detail_;
+  for (std::int64_t k = 0; k < n; ++k) {
+    const bool last = k + 1 == n;
+    pair_detail_ = last ? detail_at_end : detail;
+    advance(!last);
+  }
+  if (n > 0) pair_detail_ = detail;
+}
+
+void Simulation::advance(bool fuse_next) {
   ParticleStore& p = particles_;
   // Next clock first: the box offset at t(n+1) is used by wrap() and the forces.
   ++step_;
   time_ = static_cast<double>(step_) * dt_;
   box_.set_strain(strain());
-
-  // Opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
-  // u += dt/2 F/m, w += dt/2 T/I, r += dt u. Run by the force pass's threads in its parallel
-  // region, before the pair pass (engine/drift.hpp): one region per step.
   const auto threads = static_cast<std::size_t>(omp_get_max_threads());
   if (drift_result_.size() < threads) drift_result_.resize(threads);
-  Drift drift(p, forces_.pair_ranges(), forces_.size_classes(), box_, dt_, params_.shear.rate,
-              drift_result_, [this](double max_disp2) { return needs_rebuild(max_disp2); });
 
-  // Forces at t(n+1) and, in the same pass, the closing half kick u += dt/2 F/m.
+  // Within a batch, the particle pass also opens the next step: its drift ends at that step's
+  // time, t(n+2), as that step would compute it. Armed right before each force evaluation, after
+  // any rebuild (a spatial sort moves the store's arrays).
+  DriftKernel next_drift;
+  auto open_next_step = [&] {
+    if (!fuse_next) return;
+    forces_.prepare(p, pairs_);  // the masses, for a store just restored
+    LeesEdwardsBox next_box = box_;
+    next_box.set_strain(params_.shear.rate * (static_cast<double>(step_ + 1) * dt_));
+    next_drift = Drift::kernel(p, forces_.size_classes(), next_box, dt_, params_.shear.rate);
+    forces_.close_with(&next_drift, drift_result_.data());
+  };
   const double half = 0.5 * dt_;
-  const bool done = forces_.compute_after(drift, last_stats_, p, pairs_, box_, activity_, time_,
-                                          dt_, half, pair_detail_);
-  timers_.integrate += forces_.opening_seconds;
-  if (done) {
-    timers_.pair += forces_.pair_seconds;
-    timers_.reduce += forces_.reduce_seconds;
-    forces_.pair_seconds = forces_.reduce_seconds = 0.0;
-  } else {
-    const Drift::ThreadResult all = drift.combined(forces_.opening_team);
-    // Nothing downstream (images, cells, pairs) is defined for a position that is not a number.
-    // (A spin that is not a number goes into the pair forces, whose health check names the
-    // pair.)
+  if (drift_taken_) {
+    // The opening half kick and drift were taken by the last step's particle pass.
+    drift_taken_ = false;
+    const Drift::ThreadResult all = Drift::combined(drift_result_, drift_team_);
     if (!all.finite) throw_non_finite_motion();
-    rebuild_neighbors();
+    if (needs_rebuild(all.max_disp2)) rebuild_neighbors();
+    open_next_step();
     evaluate_forces(half, pair_detail_);
+  } else {
+    // Opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
+    // u += dt/2 F/m, w += dt/2 T/I, r += dt u. Run by the force pass's threads in its parallel
+    // region, before the pair pass (engine/drift.hpp): one region per step.
+    forces_.prepare(p, pairs_);  // the masses, for a store just restored
+    Drift drift(p, forces_.pair_ranges(), forces_.size_classes(), box_, dt_, params_.shear.rate,
+                drift_result_, [this](double max_disp2) { return needs_rebuild(max_disp2); });
+    // Forces at t(n+1) and, in the same pass, the closing half kick u += dt/2 F/m.
+    open_next_step();
+    const bool done = forces_.compute_after(drift, last_stats_, p, pairs_, box_, activity_, time_,
+                                            dt_, half, pair_detail_);
+    timers_.integrate += forces_.opening_seconds;
+    if (done) {
+      timers_.pair += forces_.pair_seconds;
+      timers_.reduce += forces_.reduce_seconds;
+      forces_.pair_seconds = forces_.reduce_seconds = 0.0;
+    } else {
+      const Drift::ThreadResult all = drift.combined(forces_.opening_team);
+      // Nothing downstream (images, cells, pairs) is defined for a position that is not a
+      // number. (A spin that is not a number goes into the pair forces, whose health check
+      // names the pair.)
+      if (!all.finite) {
+        forces_.close_with(nullptr, nullptr);
+        throw_non_finite_motion();
+      }
+      rebuild_neighbors();
+      open_next_step();
+      evaluate_forces(half, pair_detail_);
+    }
+  }
+  if (fuse_next) {
+    drift_taken_ = true;
+    drift_team_ = forces_.closing_team();
   }
   check_health(last_stats_);
 }

@@ -33,9 +33,13 @@ class Simulation {
   static void validate(const Parameters& p);  // InputError naming the key
 
   void step();
-  void run_steps(std::int64_t n) {
-    for (std::int64_t k = 0; k < n; ++k) step();
-  }
+  // n steps. Inside the batch each step's particle pass also takes the next step's opening half
+  // kick and drift, particle by particle (engine/drift_kernel.hpp): one pass over the particles
+  // and one barrier fewer per step, the same bits as n calls of step(). Only the state at the
+  // end is one to read. detail_at_end: whether the last step records the pair detail (the others
+  // do not); run_steps(n) keeps the current set_pair_detail() for all n.
+  void run_steps(std::int64_t n, bool detail_at_end);
+  void run_steps(std::int64_t n) { run_steps(n, pair_detail_); }
 
   // Rebuild pair list (and possibly sort) now, then evaluate forces for the current state
   // (with the pair detail).
@@ -92,6 +96,8 @@ class Simulation {
   // u += half_kick F/m, w += half_kick T/I (the closing half kick of a step); detail: fill the
   // per-pair detail arrays (engine/pair_forces.hpp).
   void evaluate_forces(double half_kick, bool detail);
+  // One step; fuse_next: its particle pass also opens the next step (run_steps).
+  void advance(bool fuse_next);
   void check_health(const ForceStats& s);
   // A position or velocity that is not a number after the drift: names the particle.
   [[noreturn]] void throw_non_finite_motion() const;
@@ -109,6 +115,10 @@ class Simulation {
   ForceStats last_stats_;
   // Each thread's part of the drift's skin criterion and health (engine/drift.hpp).
   std::vector<Drift::ThreadResult> drift_result_;
+  // The last step's particle pass took this step's opening half kick and drift (run_steps), on
+  // drift_team_ threads, whose results are in drift_result_.
+  bool drift_taken_ = false;
+  int drift_team_ = 1;
   KernelTimers timers_;
   double dt_ = 0.0;
   double time_ = 0.0;

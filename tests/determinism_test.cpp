@@ -62,6 +62,45 @@ TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalTrajectories) {
   }
 }
 
+// A batch of steps (Simulation::run_steps) takes each step's opening half kick and drift in the
+// step before's particle pass (engine/drift_kernel.hpp): the same bits as one step at a time,
+// through neighbour rebuilds and spatial sorts inside the batch, with 1 and 2 threads, and the
+// last step's pair detail as asked.
+TEST(Determinism, ABatchOfStepsIsTheSameAsStepByStep) {
+  engine::Parameters p = small_active_system();
+  p.run.sort_every = 2;  // a spatial sort every second rebuild: the store moves inside the batch
+  p.run.skin = 0.01;     // and rebuilds every few tens of steps
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    engine::Simulation batch(p), single(p);
+    batch.set_pair_detail(false);
+    single.set_pair_detail(false);
+    const auto builds = batch.neighbor_builds();
+    batch.run_steps(1200, true);
+    for (int k = 0; k < 1200; ++k) {
+      if (k == 1199) single.set_pair_detail(true);
+      single.step();
+    }
+    EXPECT_GT(batch.neighbor_builds() - builds, 4) << "rebuilds inside the batch";
+    EXPECT_EQ(batch.neighbor_builds(), single.neighbor_builds());
+    EXPECT_EQ(batch.step_count(), single.step_count());
+    const auto& a = batch.particles();
+    const auto& b = single.particles();
+    EXPECT_TRUE(bitwise_equal(a.position, b.position)) << threads;
+    EXPECT_TRUE(bitwise_equal(a.velocity, b.velocity)) << threads;
+    EXPECT_TRUE(bitwise_equal(a.omega, b.omega)) << threads;
+    EXPECT_TRUE(bitwise_equal(a.force, b.force)) << threads;
+    EXPECT_TRUE(bitwise_equal(a.displacement, b.displacement)) << threads;
+    // The last step recorded the detail in both; the stress reads it.
+    ASSERT_TRUE(batch.forces().pair_forces().detail);
+    EXPECT_EQ(engine::compute_thermo(batch).eta_r, engine::compute_thermo(single).eta_r);
+    // And the steps after a batch go on from a whole step.
+    batch.step();
+    single.step();
+    EXPECT_TRUE(bitwise_equal(a.position, b.position)) << threads;
+  }
+}
+
 // The threads' shares of the pair list move with their measured speeds (engine/pair_ranges.hpp):
 // a run started from lopsided shares, and rebalanced as it goes, is still the same to the bit.
 TEST(Determinism, ThePairSplitBetweenThreadsDoesNotChangeTheRun) {

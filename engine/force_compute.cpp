@@ -33,6 +33,13 @@ double ForceCompute::pair_load_imbalance() const {
   return used > 1 ? worst / (sum / used) - 1.0 : 0.0;
 }
 
+double ForceCompute::team_max_overlap(int team) const {
+  double worst = 0.0;
+  for (int t = 0; t < team; ++t)
+    worst = std::max(worst, thread_result_[static_cast<std::size_t>(t)].max_overlap);
+  return worst;
+}
+
 void ForceCompute::prepare(const ParticleStore& p, const PairList& pairs) {
   // Pair constants depend only on the two size classes: a 2x2 table, refreshed when the pair
   // list is rebuilt.
@@ -109,6 +116,9 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
   double max_overlap = 0.0;
   bool finite = true;
   double t1 = t0, t_opened = t0;
+  // What opening->proceed() said inside the pass (asked once: a fused drift of the next step
+  // writes over what it reads, in the particle pass).
+  bool proceeded = true;
 
   // The pass, run by each thread of the team (or alone, without a region: opens_team).
   auto pass = [&] {
@@ -128,9 +138,13 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
       opening->run(omp_get_thread_num(), omp_get_num_threads());
       if (teamed) mine.opening_seconds = omp_get_wtime() - opening_from;
       timed_wait(mine.wait_after_opening);
+      const bool go = opening->proceed(omp_get_num_threads());
 #pragma omp master
-      t_opened = omp_get_wtime();
-      if (!opening->proceed(omp_get_num_threads())) {
+      {
+        t_opened = omp_get_wtime();
+        proceeded = go;
+      }
+      if (!go) {
         if (teamed) mine.done_at = omp_get_wtime();
         return;
       }
@@ -164,8 +178,12 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
     const double particles_from = teamed ? omp_get_wtime() : 0.0;
 
     // ---- particle pass (engine/particle_pass.cpp) ------------------------------------------
-    const bool thread_finite = particle_pass(p, pairs, box, activity, time, half_kick, detail, me,
-                                             static_cast<std::size_t>(omp_get_num_threads()));
+    // It takes the next step's drift too (close_with) unless the team's largest overlap already
+    // fails the step's health check: the state the failure reports is then the step's own.
+    const bool next_drift = closing_ && team_max_overlap(omp_get_num_threads()) <= closing_limit_;
+    const bool thread_finite =
+        particle_pass(p, pairs, box, activity, time, half_kick, detail, me,
+                      static_cast<std::size_t>(omp_get_num_threads()), next_drift);
     mine.finite = thread_finite;
     if (teamed) {
       mine.done_at = omp_get_wtime();
@@ -207,9 +225,10 @@ bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& 
   }
   opening_seconds = t_opened - t0;
   opening_team = team_size;
-  if (opening && !opening->proceed(team_size)) return false;
+  if (opening && !proceeded) return false;
   if (closing_) {
     closing_team_ = team_size;
+    closing_taken_ = team_max_overlap(team_size) <= closing_limit_;
     closing_ = nullptr;
     closing_results_ = nullptr;
   }

@@ -72,13 +72,19 @@ class ForceCompute {
 
   // The next evaluation that runs its particle pass also takes, for each particle right after its
   // closing half kick, the opening half kick and drift of the following step (`drift`, with the
-  // box at that step's time), each thread into results[thread]; closing_team() then says how
-  // many threads did. One evaluation only (Simulation::run_steps; docs/performance.md,
-  // twenty-fourth session). `drift` and `results` must outlive it.
-  void close_with(const DriftKernel* drift, DriftResult* results) {
+  // box at that step's time), each thread into results[thread], unless the team's largest
+  // overlap is above `overlap_limit` (the step fails its health check: run.max_overlap) or the
+  // particle's force is not a number; closing_taken() and closing_team() then say whether it did
+  // and on how many threads. One evaluation only (Simulation::run_steps; docs/performance.md,
+  // twenty-fourth session). `drift` and `results` must outlive it; close_with(nullptr, nullptr)
+  // disarms it.
+  void close_with(const DriftKernel* drift, DriftResult* results, double overlap_limit = 0.0) {
     closing_ = drift;
     closing_results_ = results;
+    closing_limit_ = overlap_limit;
+    closing_taken_ = false;
   }
+  bool closing_taken() const { return closing_taken_; }
   int closing_team() const { return closing_team_; }
 
   const PairForces& pair_forces() const { return pair_forces_; }
@@ -136,9 +142,11 @@ class ForceCompute {
   // runs it after the pair pass: for the benchmarks, after an evaluation of the same state
   // (which leaves the per-particle sums cleared, so that the forces are the one-body ones).
   // False when a force or torque is not a number.
+  // next_drift: also the next step's opening half kick and drift (close_with), particle by
+  // particle.
   bool particle_pass(ParticleStore& particles, const PairList& pairs, const LeesEdwardsBox& box,
                      const Activity& activity, double time, double half_kick, bool detail,
-                     std::size_t me, std::size_t team);
+                     std::size_t me, std::size_t team, bool next_drift = false);
 
  private:
   ContactModel contact_;
@@ -182,7 +190,12 @@ class ForceCompute {
   std::vector<ThreadPhases> thread_phases_;
   const DriftKernel* closing_ = nullptr;  // close_with()
   DriftResult* closing_results_ = nullptr;
+  double closing_limit_ = 0.0;
+  bool closing_taken_ = false;
   int closing_team_ = 1;
+  // The largest overlap over the first `team` threads' pair passes (after the barrier that ends
+  // them, or after the region).
+  double team_max_overlap(int team) const;
   std::vector<ThreadResult> thread_result_;
 };
 

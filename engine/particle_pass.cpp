@@ -35,7 +35,8 @@ constexpr std::size_t kSharedLinesAhead = 16;
 
 bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const LeesEdwardsBox& box,
                                  const Activity& activity, double time, double half_kick,
-                                 bool detail, std::size_t me, std::size_t team) {
+                                 bool detail, std::size_t me, std::size_t team,
+                                 bool take_next_drift) {
   const PairSum* sum = pair_forces_.sum.data();
   const std::uint32_t* start = pairs.incident_start().data();
   const std::uint32_t* incident = pairs.incident().data();
@@ -67,7 +68,7 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
   }
   // The next step's opening half kick and drift, inside a batch of steps (close_with): a local
   // copy, whose fields stay in registers.
-  const bool next_drift = closing_ != nullptr;
+  const bool next_drift = take_next_drift && closing_ != nullptr;
   DriftKernel drift;
   if (next_drift) drift = *closing_;
   double disp2 = 0.0;
@@ -128,9 +129,12 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
       f += p.external_force[i];
       p.force[i] = f;
       p.torque[i] = t;
-      thread_finite &= std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
+      const bool force_finite = std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
+      thread_finite &= force_finite;
       // Closing half kick of velocity Verlet (SPEC §1 "Dynamics"), while f and t are at hand.
-      if (next_drift) {
+      // (A particle whose force is not a number stays where the step leaves it, for the health
+      // check's diagnostic.)
+      if (next_drift && force_finite) {
         // And the next step's opening half kick and drift, from the kicked velocity and spin in
         // registers. The positions the other thread read near the seams are asked back for
         // writing, as the drift does (engine/drift.cpp).

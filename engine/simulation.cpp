@@ -261,14 +261,20 @@ void Simulation::throw_non_finite_motion() const {
 
 void Simulation::step() { advance(false); }
 
+void Simulation::run_steps(std::int64_t n) { run_batch(n, pair_detail_, pair_detail_); }
+
 void Simulation::run_steps(std::int64_t n, bool detail_at_end) {
+  run_batch(n, false, detail_at_end);
+}
+
+void Simulation::run_batch(std::int64_t n, bool detail_inside, bool detail_at_end) {
   const bool detail = pair_detail_;
   for (std::int64_t k = 0; k < n; ++k) {
     const bool last = k + 1 == n;
-    pair_detail_ = last ? detail_at_end : detail;
+    pair_detail_ = last ? detail_at_end : detail_inside;
     advance(!last);
   }
-  if (n > 0) pair_detail_ = detail;
+  pair_detail_ = detail;
 }
 
 void Simulation::advance(bool fuse_next) {
@@ -290,8 +296,13 @@ void Simulation::advance(bool fuse_next) {
     LeesEdwardsBox next_box = box_;
     next_box.set_strain(params_.shear.rate * (static_cast<double>(step_ + 1) * dt_));
     next_drift = Drift::kernel(p, forces_.size_classes(), next_box, dt_, params_.shear.rate);
-    forces_.close_with(&next_drift, drift_result_.data());
+    forces_.close_with(&next_drift, drift_result_.data(), params_.run.max_overlap);
   };
+  // Whatever happens in this step, the force pass does not keep a pointer to next_drift.
+  struct Disarm {
+    ForceCompute& forces;
+    ~Disarm() { forces.close_with(nullptr, nullptr); }
+  } disarm{forces_};
   const double half = 0.5 * dt_;
   if (drift_taken_) {
     // The opening half kick and drift were taken by the last step's particle pass.
@@ -322,16 +333,15 @@ void Simulation::advance(bool fuse_next) {
       // Nothing downstream (images, cells, pairs) is defined for a position that is not a
       // number. (A spin that is not a number goes into the pair forces, whose health check
       // names the pair.)
-      if (!all.finite) {
-        forces_.close_with(nullptr, nullptr);
-        throw_non_finite_motion();
-      }
+      if (!all.finite) throw_non_finite_motion();
       rebuild_neighbors();
       open_next_step();
       evaluate_forces(half, pair_detail_);
     }
   }
-  if (fuse_next) {
+  // The particle pass took the next step's drift, unless the step fails its health check
+  // (ForceCompute::close_with): then the state the diagnostic reads is this step's.
+  if (fuse_next && forces_.closing_taken()) {
     drift_taken_ = true;
     drift_team_ = forces_.closing_team();
   }

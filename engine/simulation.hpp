@@ -36,10 +36,12 @@ class Simulation {
   // n steps. Inside the batch each step's particle pass also takes the next step's opening half
   // kick and drift, particle by particle (engine/drift_kernel.hpp): one pass over the particles
   // and one barrier fewer per step, the same bits as n calls of step(). Only the state at the
-  // end is one to read. detail_at_end: whether the last step records the pair detail (the others
-  // do not); run_steps(n) keeps the current set_pair_detail() for all n.
+  // end is one to read. run_steps(n) records the pair detail as set_pair_detail() says, on every
+  // step; run_steps(n, detail_at_end) on none but the last, and there only if detail_at_end.
+  // If a step fails (PhysicsError) with a non-finite force, the other particles have taken the
+  // next step's drift; with too large an overlap, none has.
+  void run_steps(std::int64_t n);
   void run_steps(std::int64_t n, bool detail_at_end);
-  void run_steps(std::int64_t n) { run_steps(n, pair_detail_); }
 
   // Rebuild pair list (and possibly sort) now, then evaluate forces for the current state
   // (with the pair detail).
@@ -98,6 +100,8 @@ class Simulation {
   void evaluate_forces(double half_kick, bool detail);
   // One step; fuse_next: its particle pass also opens the next step (run_steps).
   void advance(bool fuse_next);
+  // n steps, the pair detail on the inner ones and the last as given (run_steps).
+  void run_batch(std::int64_t n, bool detail_inside, bool detail_at_end);
   void check_health(const ForceStats& s);
   // A position or velocity that is not a number after the drift: names the particle.
   [[noreturn]] void throw_non_finite_motion() const;

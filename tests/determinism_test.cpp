@@ -101,6 +101,34 @@ TEST(Determinism, ABatchOfStepsIsTheSameAsStepByStep) {
   }
 }
 
+// Batches of every length from 1 up, as the run loop takes them between observed steps: the
+// first step of a batch takes its own drift and opens the next, so the neighbour rebuilds fall
+// on every place in a batch, the second one included (where the next step's drift results are
+// in the threads' slots while the first step's pass ends).
+TEST(Determinism, ShortBatchesOfStepsAreTheSameAsStepByStep) {
+  engine::Parameters p = small_active_system();
+  p.run.sort_every = 3;
+  p.run.skin = 0.01;
+  const int lengths[] = {2, 3, 2, 5, 7, 1, 2, 4};
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    engine::Simulation batch(p), single(p);
+    batch.set_pair_detail(false);
+    single.set_pair_detail(false);
+    const auto builds = single.neighbor_builds();
+    for (int b = 0; b < 240; ++b) {
+      const int n = lengths[b % 8];
+      batch.run_steps(n, false);
+      for (int k = 0; k < n; ++k) single.step();
+      ASSERT_TRUE(bitwise_equal(batch.particles().position, single.particles().position))
+          << threads << " threads, batch " << b << " of " << n << " steps";
+      ASSERT_TRUE(bitwise_equal(batch.particles().velocity, single.particles().velocity));
+      ASSERT_EQ(batch.neighbor_builds(), single.neighbor_builds()) << b;
+    }
+    EXPECT_GT(single.neighbor_builds() - builds, 10) << "rebuilds all through the batches";
+  }
+}
+
 // The threads' shares of the pair list move with their measured speeds (engine/pair_ranges.hpp):
 // a run started from lopsided shares, and rebalanced as it goes, is still the same to the bit.
 TEST(Determinism, ThePairSplitBetweenThreadsDoesNotChangeTheRun) {

@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -81,6 +82,55 @@ TEST(HealthCheck, NonFinitePairForceNamesThePairOrItsParticle) {
         << detail << what;
     if (detail) {
       EXPECT_NE(what.find(id), std::string::npos) << what;
+    }
+  }
+}
+
+// Inside a batch of steps (Simulation::run_steps) each particle pass also takes the next step's
+// drift; a step that fails reads as it would one step at a time: the same message, and, for too
+// large an overlap, the same state (the pass then takes no drift).
+TEST(HealthCheck, AFailureInsideABatchReadsAsStepByStep) {
+  auto failure = [](engine::Simulation& sim, bool batch) -> std::string {
+    try {
+      if (batch) {
+        sim.run_steps(40, false);
+      } else {
+        for (int k = 0; k < 40; ++k) sim.step();
+      }
+    } catch (const PhysicsError& e) {
+      return e.what();
+    }
+    return "no failure";
+  };
+  for (int threads : {1, 2}) {
+    // A one-body force that is not a number, from the fourth step on.
+    {
+      engine::Simulation a = small_sheared_system(false), b = small_sheared_system(false);
+      omp_set_num_threads(threads);
+      a.particles().external_force[17].y = std::numeric_limits<double>::quiet_NaN();
+      b.particles().external_force[17].y = std::numeric_limits<double>::quiet_NaN();
+      const std::string in_batch = failure(a, true), alone = failure(b, false);
+      EXPECT_NE(in_batch.find("non-finite force at step 4"), std::string::npos) << in_batch;
+      EXPECT_EQ(in_batch, alone);
+    }
+    // An overlap beyond run.max_overlap, set just above the largest at the start.
+    {
+      omp_set_num_threads(threads);
+      engine::Parameters p;
+      p.system.n = 300;
+      p.system.phi = 0.6;
+      p.shear.rate = 0.05;
+      p.run.max_overlap = 2e-3;
+      engine::Simulation a(p), b(p);
+      a.set_pair_detail(false);
+      b.set_pair_detail(false);
+      const std::string in_batch = failure(a, true), alone = failure(b, false);
+      EXPECT_NE(in_batch.find("overlap explosion at step"), std::string::npos) << in_batch;
+      EXPECT_EQ(in_batch.find("overlap explosion at step 1 "), std::string::npos) << in_batch;
+      EXPECT_EQ(in_batch, alone);
+      EXPECT_EQ(a.step_count(), b.step_count());
+      EXPECT_EQ(0, std::memcmp(a.particles().position.data(), b.particles().position.data(),
+                               a.particles().size() * sizeof(engine::Vec3)));
     }
   }
 }

@@ -64,19 +64,30 @@ TEST(TeamWaits, TheThreadWithTheSmallShareWaitsAfterThePairPass) {
   omp_set_num_threads(2);
   engine::Simulation sim(system_of(2000));
   const engine::TeamWaits before = sim.forces().team_waits();
+  const std::vector<engine::ThreadPhases> phases_before = sim.forces().thread_phases();
   const double pair_before = sim.timers().pair;
-  // 95 % of the pairs for thread 0, 5 % for thread 1, for fewer evaluations than the first
-  // rebalance takes (20): thread 1 waits about 0.9 of every pair pass.
+  // 95 % of the pairs for thread 0, 5 % for thread 1: thread 1 waits after every pair pass for
+  // as long as thread 0's pass is longer than its own (the threads start it together). This
+  // holds whether or not a balance window closes and moves the shares before the end (it
+  // closes after 20 evaluations, or sooner once they took 20 ms, as under a sanitizer).
   sim.set_pair_shares({0.95, 0.05});
   sim.run_steps(15);
   ASSERT_EQ(sim.forces().pair_ranges().ranges(), 2u);
   const engine::TeamWaits w = sim.forces().team_waits().since(before);
   const double pair_seconds = sim.timers().pair - pair_before;
   ASSERT_GT(pair_seconds, 0.0);
-  EXPECT_GT(w.after_pairs, 0.5 * pair_seconds)
-      << "after the pair pass " << w.after_pairs << " s of a " << pair_seconds << " s pass";
+  const std::vector<engine::ThreadPhases>& now = sim.forces().thread_phases();
+  ASSERT_EQ(now.size(), 2u);
+  engine::ThreadPhases t[2];
+  for (std::size_t r = 0; r < 2; ++r)
+    t[r] = now[r].since(r < phases_before.size() ? phases_before[r] : engine::ThreadPhases{});
+  ASSERT_GT(t[0].pairs, t[1].pairs);
+  EXPECT_GT(t[1].wait_after_pairs, 0.5 * (t[0].pairs - t[1].pairs))
+      << "thread 1 waited " << t[1].wait_after_pairs << " s; the pair passes took " << t[0].pairs
+      << " and " << t[1].pairs << " s";
+  EXPECT_GE(w.after_pairs, t[1].wait_after_pairs);
   // Two threads' time in the regions, and the waits inside it.
-  EXPECT_GT(w.team_seconds, 2.0 * pair_seconds * 0.99);
+  EXPECT_GT(w.team_seconds, 2.0 * t[0].pairs);
   EXPECT_GE(w.after_opening, 0.0);
   EXPECT_GE(w.at_end, 0.0);
   EXPECT_LE(w.total(), w.team_seconds);

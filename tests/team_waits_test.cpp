@@ -67,11 +67,13 @@ TEST(TeamWaits, TheThreadWithTheSmallShareWaitsAfterThePairPass) {
   const std::vector<engine::ThreadPhases> phases_before = sim.forces().thread_phases();
   const double pair_before = sim.timers().pair;
   // 95 % of the pairs for thread 0, 5 % for thread 1: thread 1 waits after every pair pass for
-  // as long as thread 0's pass is longer than its own (the threads start it together). This
+  // as long as thread 0's pass is longer than its own, since the barrier after the drift starts
+  // them together (step by step: inside a batch the pass starts at the region's fork, which
+  // wakes the threads at times of their own, milliseconds apart on a loaded machine). This
   // holds whether or not a balance window closes and moves the shares before the end (it
   // closes after 20 evaluations, or sooner once they took 20 ms, as under a sanitizer).
   sim.set_pair_shares({0.95, 0.05});
-  sim.run_steps(15);
+  for (int k = 0; k < 15; ++k) sim.step();
   ASSERT_EQ(sim.forces().pair_ranges().ranges(), 2u);
   const engine::TeamWaits w = sim.forces().team_waits().since(before);
   const double pair_seconds = sim.timers().pair - pair_before;

@@ -215,8 +215,6 @@ double median(std::vector<double> v) {
   return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
 }
 
-// After several rounds (or pinned entries), per entry: the median speed and its spread over the
-// rounds, and the medians of the ratios of bench_ratios().
 // Under an entry of a team (--per-thread): each thread's microseconds per step in the drift, the
 // pair pass and the particle pass, and its waits after each (engine::ThreadPhases).
 void print_thread_phases(const nlohmann::json& entry, double steps) {
@@ -231,6 +229,8 @@ void print_thread_phases(const nlohmann::json& entry, double steps) {
   }
 }
 
+// After several rounds (or pinned entries), per entry: the median speed and its spread over the
+// rounds, and the medians of the ratios of bench_ratios().
 void print_round_summary(const std::vector<std::string>& cases,
                          const std::vector<std::unique_ptr<engine::Simulation>>& sims,
                          const std::vector<BenchEntry>& entries,

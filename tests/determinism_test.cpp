@@ -62,19 +62,33 @@ TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalTrajectories) {
   }
 }
 
+// Two copies of the same run without the pair detail (made on the current thread count), for a
+// batch of steps and for one step at a time; the store sorted every `sort_every` rebuilds, which
+// come every few tens of steps (a small skin).
+struct BatchAndSingle {
+  static engine::Parameters params(int sort_every) {
+    engine::Parameters p = small_active_system();
+    p.run.sort_every = sort_every;
+    p.run.skin = 0.01;
+    return p;
+  }
+  explicit BatchAndSingle(int sort_every) : batch(params(sort_every)), single(params(sort_every)) {
+    batch.set_pair_detail(false);
+    single.set_pair_detail(false);
+  }
+  engine::Simulation batch, single;
+};
+
 // A batch of steps (Simulation::run_steps) takes each step's opening half kick and drift in the
 // step before's particle pass (engine/drift_kernel.hpp): the same bits as one step at a time,
 // through neighbour rebuilds and spatial sorts inside the batch, with 1 and 2 threads, and the
 // last step's pair detail as asked.
 TEST(Determinism, ABatchOfStepsIsTheSameAsStepByStep) {
-  engine::Parameters p = small_active_system();
-  p.run.sort_every = 2;  // a spatial sort every second rebuild: the store moves inside the batch
-  p.run.skin = 0.01;     // and rebuilds every few tens of steps
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
-    engine::Simulation batch(p), single(p);
-    batch.set_pair_detail(false);
-    single.set_pair_detail(false);
+    // a spatial sort every second rebuild: the store moves inside the batch
+    BatchAndSingle runs(2);
+    engine::Simulation &batch = runs.batch, &single = runs.single;
     const auto builds = batch.neighbor_builds();
     batch.run_steps(1200, true);
     for (int k = 0; k < 1200; ++k) {
@@ -106,15 +120,11 @@ TEST(Determinism, ABatchOfStepsIsTheSameAsStepByStep) {
 // on every place in a batch, the second one included (where the next step's drift results are
 // in the threads' slots while the first step's pass ends).
 TEST(Determinism, ShortBatchesOfStepsAreTheSameAsStepByStep) {
-  engine::Parameters p = small_active_system();
-  p.run.sort_every = 3;
-  p.run.skin = 0.01;
   const int lengths[] = {2, 3, 2, 5, 7, 1, 2, 4};
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
-    engine::Simulation batch(p), single(p);
-    batch.set_pair_detail(false);
-    single.set_pair_detail(false);
+    BatchAndSingle runs(3);
+    engine::Simulation &batch = runs.batch, &single = runs.single;
     const auto builds = single.neighbor_builds();
     for (int b = 0; b < 240; ++b) {
       const int n = lengths[b % 8];

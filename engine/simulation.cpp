@@ -42,8 +42,18 @@ void Simulation::validate(const Parameters& p) {
   non_negative(p.contact.friction, "contact.friction");
   positive(p.lubrication.h_cut, "lubrication.h_cut");
   positive(p.lubrication.h_min, "lubrication.h_min");
+  // The shear resistance Y_A ~ ln(a'/h) is negative for gaps beyond a': a cutoff beyond 1 would
+  // let those pairs put energy in (docs/model.md, "Forces").
+  if (!(p.lubrication.h_cut <= 1.0))
+    throw InputError(fmt::format(
+        "lubrication.h_cut must be <= 1 (got {}): the shear resistance ~ ln(a'/h) is negative for "
+        "gaps h > a'",
+        p.lubrication.h_cut));
   if (p.lubrication.h_min >= p.lubrication.h_cut)
-    throw InputError("lubrication.h_min must be smaller than lubrication.h_cut");
+    throw InputError(
+        fmt::format("lubrication.h_min must be smaller than lubrication.h_cut (got {} "
+                    "and {})",
+                    p.lubrication.h_min, p.lubrication.h_cut));
   non_negative(p.shear.rate, "shear.rate");
   non_negative(p.shear.strain, "shear.strain");
   if (!(p.active.fraction >= 0.0 && p.active.fraction <= 1.0))

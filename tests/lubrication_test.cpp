@@ -1,30 +1,19 @@
-// Lubrication (SPEC §1 item 2): the squeeze and shear terms against the two-sphere formulas,
-// the approach of two spheres under a constant force against the analytic integral, and the
-// properties every pair force must have (momentum, objectivity, dissipation).
+// Lubrication (SPEC §1 item 2): the shear term of equal spheres by hand (unequal radii against
+// Jeffrey & Onishi: tests/lubrication_jeffrey_onishi_test.cpp), the approach of two spheres under a
+// constant force against the analytic integral, and the properties every pair force must have
+// (momentum, objectivity, dissipation).
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "engine/pair_kernels.hpp"
+#include "engine/simulation.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {
 namespace {
 
 using engine::Vec3;
-
-TEST(Lubrication, SqueezeForceMatchesTwoSphereTheory) {
-  const double eta = 0.1, ai = 1.0, aj = 1.4, h = 0.05;
-  engine::LubricationModel m{eta, 0.5, 1e-3};
-  const Vec3 r{ai + aj + h, 0.0, 0.0};
-  const auto g = engine::pair_geometry(r, ai, aj);
-  const Vec3 du{-0.3, 0.0, 0.0};  // approaching along n
-  engine::LubricationForce f;
-  ASSERT_TRUE(engine::lubrication_force(engine::pair_constants(ai, aj, m), g, du, f));
-  const double xa = 6 * M_PI * eta * ai * ai * aj * aj / ((ai + aj) * (ai + aj) * h);
-  EXPECT_NEAR(f.squeeze.x, xa * 0.3, 1e-12 * xa);  // repulsive: pushes i (at +x) away
-  EXPECT_DOUBLE_EQ(f.shear.x, 0.0);
-}
 
 TEST(Lubrication, ShearForceHasLogarithmicResistance) {
   const double eta = 0.1, a = 1.0, h = 0.01;
@@ -124,21 +113,38 @@ TEST(Lubrication, RigidBodyMotionOfThePairGivesNoForce) {
   }
 }
 
-TEST(Lubrication, DissipatesEnergyForEveryPair) {
+// Over the whole range validate accepts, 0 < h_min < h_cut <= 1 (tests/lubrication_inputs_test.cpp
+// for the refusals): every pair, touching or apart up to the cutoff, dissipates.
+TEST(Lubrication, DissipatesEnergyForEveryPairAndEveryAllowedCutoff) {
   std::mt19937_64 rng(13);
-  engine::LubricationModel m{0.1, 0.5, 1e-3};
-  for (int trial = 0; trial < 500; ++trial) {
-    const RandomPair q = random_pair(rng, -0.01, 0.45);
-    const auto g = engine::pair_geometry(q.ri - q.rj, q.ai, q.aj);
-    const Vec3 du = engine::surface_velocity_difference(g, q.ui - q.uj, q.wi, q.wj);
-    engine::LubricationForce f;
-    engine::lubrication_force(engine::pair_constants(q.ai, q.aj, m), g, du, f);
-    const Vec3 F = f.squeeze + f.shear;
-    const Vec3 Ti = -g.arm_i * cross(g.n, f.shear), Tj = -g.arm_j * cross(g.n, f.shear);
-    // Power of the pair forces and torques on the two bodies.
-    const double power = dot(F, q.ui - q.uj) + dot(Ti, q.wi) + dot(Tj, q.wj);
-    EXPECT_LE(power, 1e-12);
-    EXPECT_NEAR(power, dot(F, du), 1e-10 * (1.0 + std::abs(power)));
+  const double h_cuts[] = {2e-3, 0.05, 0.5, 0.9, 1.0};
+  for (const double h_cut : h_cuts) {
+    for (const double h_min : {1e-6, 1e-3 * h_cut, 0.5 * h_cut, 0.999 * h_cut}) {
+      engine::Parameters prm;
+      prm.lubrication.h_cut = h_cut;
+      prm.lubrication.h_min = h_min;
+      ASSERT_NO_THROW(engine::Simulation::validate(prm)) << h_cut << " " << h_min;
+      engine::LubricationModel m{0.1, h_cut, h_min};
+      for (int trial = 0; trial < 200; ++trial) {
+        // Gaps from overlapping to the cutoff (a' = 1 in random_pair).
+        const RandomPair q = random_pair(rng, -0.01, h_cut);
+        const auto c = engine::pair_constants(q.ai, q.aj, m);
+        const auto g = engine::pair_geometry(q.ri - q.rj, q.ai, q.aj);
+        double xa = 0.0, ya = 0.0;
+        if (!engine::lubrication_resistances(c, g.h, xa, ya)) continue;
+        EXPECT_GT(xa, 0.0) << h_cut << " " << h_min << " h " << g.h;
+        EXPECT_GE(ya, 0.0) << h_cut << " " << h_min << " h " << g.h;
+        const Vec3 du = engine::surface_velocity_difference(g, q.ui - q.uj, q.wi, q.wj);
+        engine::LubricationForce f;
+        engine::lubrication_force(c, g, du, f);
+        const Vec3 F = f.squeeze + f.shear;
+        const Vec3 Ti = -g.arm_i * cross(g.n, f.shear), Tj = -g.arm_j * cross(g.n, f.shear);
+        // Power of the pair forces and torques on the two bodies.
+        const double power = dot(F, q.ui - q.uj) + dot(Ti, q.wi) + dot(Tj, q.wj);
+        EXPECT_LE(power, 1e-12 * (1.0 + xa + ya)) << h_cut << " " << h_min << " h " << g.h;
+        EXPECT_NEAR(power, dot(F, du), 1e-10 * (1.0 + std::abs(power)));
+      }
+    }
   }
 }
 

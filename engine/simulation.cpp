@@ -161,11 +161,18 @@ void Simulation::set_clock(double time, std::int64_t step) {
 
 void Simulation::refresh() {
   rebuild_neighbors();
-  evaluate_forces(0.0, true);
+  // The forces of the state as it is. No time passes, so the springs take no increment
+  // (dt = 0); and they are put back after the pass, which keeps each in its tangent plane and
+  // under its Coulomb limit (contact_force): no-ops for a spring a step left, but ones that can
+  // move its last bits. Refreshing leaves the state unchanged, however often it is called.
+  const std::vector<Vec3> springs = pairs_.history();
+  evaluate_forces(0.0, true, 0.0);
+  pairs_.history() = springs;
 }
 
-void Simulation::evaluate_forces(double half_kick, bool detail) {
-  last_stats_ = forces_.compute(particles_, pairs_, box_, activity_, time_, dt_, half_kick, detail);
+void Simulation::evaluate_forces(double half_kick, bool detail, double spring_dt) {
+  last_stats_ =
+      forces_.compute(particles_, pairs_, box_, activity_, time_, spring_dt, half_kick, detail);
   timers_.pair += forces_.pair_seconds;
   timers_.reduce += forces_.reduce_seconds;
   forces_.pair_seconds = forces_.reduce_seconds = 0.0;
@@ -321,7 +328,7 @@ void Simulation::advance(bool fuse_next) {
     if (!all.finite) throw_non_finite_motion();
     if (needs_rebuild(all.max_disp2)) rebuild_neighbors();
     open_next_step();
-    evaluate_forces(half, pair_detail_);
+    evaluate_forces(half, pair_detail_, dt_);
   } else {
     // Opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
     // u += dt/2 F/m, w += dt/2 T/I, r += dt u. Run by the force pass's threads in its parallel
@@ -346,7 +353,7 @@ void Simulation::advance(bool fuse_next) {
       if (!all.finite) throw_non_finite_motion();
       rebuild_neighbors();
       open_next_step();
-      evaluate_forces(half, pair_detail_);
+      evaluate_forces(half, pair_detail_, dt_);
     }
   }
   // The particle pass took the next step's drift, unless the step fails its health check

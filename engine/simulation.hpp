@@ -44,7 +44,8 @@ class Simulation {
   void run_steps(std::int64_t n, bool detail_at_end);
 
   // Rebuild pair list (and possibly sort) now, then evaluate forces for the current state
-  // (with the pair detail).
+  // (with the pair detail). It changes no state: the positions, velocities, spins and contact
+  // springs stay as they are (the springs take no increment: no time passes).
   void refresh();
 
   // Whether the following steps record the per-pair detail (contact and lubrication parts,
@@ -96,8 +97,9 @@ class Simulation {
  private:
   // Forces for the current state, into the store and the timers; half_kick > 0 also applies
   // u += half_kick F/m, w += half_kick T/I (the closing half kick of a step); detail: fill the
-  // per-pair detail arrays (engine/pair_forces.hpp).
-  void evaluate_forces(double half_kick, bool detail);
+  // per-pair detail arrays (engine/pair_forces.hpp); spring_dt: the time over which the contact
+  // springs grow by the tangential surface velocity (dt, or 0 for refresh()).
+  void evaluate_forces(double half_kick, bool detail, double spring_dt);
   // One step; fuse_next: its particle pass also opens the next step (run_steps).
   void advance(bool fuse_next);
   // n steps, the pair detail on the inner ones and the last as given (run_steps).

@@ -79,8 +79,8 @@ void print_end_summary(std::ostream& log, const io::RunTimings& t, const nlohman
     log << fmt::format("\nSteady state over strain [{:.3g}, {:.3g}] ({} samples):\n",
                        e["window"][0].get<double>(), e["window"][1].get<double>(),
                        e["samples"].get<int>());
-    for (const char* q :
-         {"eta_r", "eta_r_contact", "eta_r_hydro", "pressure", "mu", "J", "z", "n_fc", "theta_s"})
+    for (const char* q : {"eta_r", "eta_r_contact", "eta_r_hydro", "pressure", "mu", "J", "z",
+                          "n_fc", "z_nonsliding", "theta_s"})
       log << fmt::format("  {:<14} = {:.5g} +- {:.2g}\n", q, st[q]["mean"].get<double>(),
                          st[q]["err"].get<double>());
   }

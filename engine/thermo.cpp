@@ -27,6 +27,7 @@ const Column kColumns[] = {
     {"N2", &ThermoSample::N2},
     {"z", &ThermoSample::z},
     {"n_fc", &ThermoSample::n_fc},
+    {"z_nonsliding", &ThermoSample::z_nonsliding},
     {"sliding_fraction", &ThermoSample::sliding_fraction},
     {"theta_s", &ThermoSample::theta_s},
     {"max_overlap", &ThermoSample::max_overlap},
@@ -95,6 +96,10 @@ ThermoSample compute_thermo(const Simulation& sim) {
   const double n = static_cast<double>(sim.particles().size());
   s.z = 2.0 * static_cast<double>(contacts) / n;
   s.n_fc = prm.contact.friction > 0.0 ? s.z : 0.0;
+  // The constraint-counting convention of dry granular matter: only the contacts under the
+  // Coulomb limit hold a tangential constraint (docs/model.md, "Stress and observables").
+  s.z_nonsliding =
+      prm.contact.friction > 0.0 ? 2.0 * static_cast<double>(contacts - sliding) / n : 0.0;
   s.sliding_fraction =
       contacts > 0 ? static_cast<double>(sliding) / static_cast<double>(contacts) : 0.0;
   s.max_overlap = sim.last_force_stats().max_overlap;

@@ -4,6 +4,7 @@
 //   sigma_xy = eta_f rate eta_r (total shear stress); P = -tr(sigma^c + sigma^h)/3;
 //   N1 = s_xx - s_yy, N2 = s_yy - s_zz of sigma^c + sigma^h; mu = sigma_xy / P; J = eta_f rate/P;
 //   z = 2 N_contacts / N; n_fc = z if mu_p > 0 else 0 (frictional contacts per particle);
+//   z_nonsliding = 2 N_nonsliding / N if mu_p > 0 else 0 (contacts under the Coulomb limit);
 //   sliding = fraction of contacts at the Coulomb limit; theta_s (engine/suspension_temperature).
 #pragma once
 
@@ -18,7 +19,7 @@ struct ThermoSample {
   double strain = 0, time = 0;
   double eta_r = 0, eta_r_contact = 0, eta_r_hydro = 0;
   double sigma_xy = 0, pressure = 0, mu = 0, J = 0, N1 = 0, N2 = 0;
-  double z = 0, n_fc = 0, sliding_fraction = 0, theta_s = 0, max_overlap = 0;
+  double z = 0, n_fc = 0, z_nonsliding = 0, sliding_fraction = 0, theta_s = 0, max_overlap = 0;
   double sigma_active_xy = 0, pressure_active = 0;
   double nonaffine_momentum = 0;  // |sum m_i (u_i - rate y_i x)| / sum m_i
 };

@@ -3,7 +3,16 @@
 import json
 import sys
 
-QUANTITIES = ["eta_r", "eta_r_contact", "eta_r_hydro", "pressure", "mu", "J", "z", "n_fc", "theta_s"]
+QUANTITIES = ["eta_r", "eta_r_contact", "eta_r_hydro", "pressure", "mu", "J", "z", "n_fc", "z_nonsliding",
+              "theta_s"]
+
+
+def cell(steady, q):
+    """mean ± err, or n/a for a quantity the summary does not have (an older densa's)."""
+    if q not in steady or steady[q]["mean"] is None:
+        return f"{'n/a':>20s}"
+    err = steady[q]["err"]
+    return f"{steady[q]['mean']:>11.4g} ± " + (f"{err:<6.2g}" if err is not None else f"{'n/a':<6s}")
 
 
 def main(paths):
@@ -14,7 +23,7 @@ def main(paths):
         st = s["steady"]
         w = st["eta_r"]["window"]
         name = path.split("/")[-2] if "/" in path else path
-        cells = " ".join(f"{st[q]['mean']:>11.4g} ± {st[q]['err']:<6.2g}" for q in QUANTITIES)
+        cells = " ".join(cell(st, q) for q in QUANTITIES)
         xi = s.get("velocity_correlation", {}).get("xi", 0.0)
         print(f"{name:28s} [{w[0]:.2g}, {w[1]:.2g}] {cells} {xi:7.3g}   {s.get('status', '')[:40]}")
 

@@ -51,8 +51,8 @@ void Simulation::validate(const Parameters& p) {
         p.lubrication.h_cut));
   if (p.lubrication.h_min >= p.lubrication.h_cut)
     throw InputError(
-        fmt::format("lubrication.h_min must be smaller than lubrication.h_cut (got {} "
-                    "and {})",
+        fmt::format("lubrication.h_min must be smaller than lubrication.h_cut (got "
+                    "{} and {})",
                     p.lubrication.h_min, p.lubrication.h_cut));
   non_negative(p.shear.rate, "shear.rate");
   non_negative(p.shear.strain, "shear.strain");
@@ -162,9 +162,9 @@ void Simulation::set_clock(double time, std::int64_t step) {
 void Simulation::refresh() {
   rebuild_neighbors();
   // The forces of the state as it is. No time passes, so the springs take no increment
-  // (dt = 0); and they are put back after the pass, which keeps each in its tangent plane and
-  // under its Coulomb limit (contact_force): no-ops for a spring a step left, but ones that can
-  // move its last bits. Refreshing leaves the state unchanged, however often it is called.
+  // (dt = 0). The pass still puts each spring back into its tangent plane and under its Coulomb
+  // limit (contact_force), which for a spring a step left changes at most its last bits: the
+  // springs are restored after it, so that refreshing leaves the state unchanged, however often.
   const std::vector<Vec3> springs = pairs_.history();
   evaluate_forces(0.0, true, 0.0);
   pairs_.history() = springs;

@@ -159,12 +159,13 @@ class JointDivergenceFit:
 
     def force_scale(self, phi):
         """F_1(phi) = A1 (phi_J - phi)^-alpha."""
-        return self.amplitude_force.value * (self.phi_j.value - np.asarray(phi)) ** -self.alpha.value
+        gap = self.phi_j.value - np.asarray(phi)
+        return self.amplitude_force.value * gap ** -self.alpha.value
 
     def viscosity_scale(self, phi):
         """F_2(phi) = A2 (phi_J - phi)^-beta."""
-        return (self.amplitude_viscosity.value
-                * (self.phi_j.value - np.asarray(phi)) ** -self.beta.value)
+        gap = self.phi_j.value - np.asarray(phi)
+        return self.amplitude_viscosity.value * gap ** -self.beta.value
 
     def to_json(self):
         return {"phi_J": self.phi_j.to_json(), "alpha": self.alpha.to_json(),

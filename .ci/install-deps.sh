@@ -8,6 +8,7 @@ packages=(
   zlib1g-dev libvtk9-dev libosmesa6-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   clang libclang-rt-14-dev python3
+  python3-numpy python3-scipy python3-pandas python3-matplotlib python3-pytest flake8
 )
 missing=()
 for p in "${packages[@]}"; do

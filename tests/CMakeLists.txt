@@ -23,3 +23,39 @@ if(DENSA_TASKSET)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/compare_builds_test.sh
                    ${PROJECT_SOURCE_DIR}/bench/compare_builds.sh $<TARGET_FILE:densa>)
 endif()
+
+# examples/paper's Python (docs/paper.md): its pytest suite and its lint (flake8), with a
+# python3 that has numpy, scipy, pandas, matplotlib and pytest (Debian's packages, from
+# .ci/install-deps.sh). When another python3 comes first on PATH (pyenv, a venv) without them,
+# the system's /usr/bin/python3 is taken.
+find_package(Python3 COMPONENTS Interpreter)
+set(DENSA_PYTHON "")
+foreach(candidate ${Python3_EXECUTABLE} /usr/bin/python3)
+  if(NOT DENSA_PYTHON AND EXISTS "${candidate}")
+    execute_process(COMMAND "${candidate}" -c "import numpy, scipy, pandas, matplotlib, pytest"
+                    RESULT_VARIABLE densa_python_rc OUTPUT_QUIET ERROR_QUIET)
+    if(densa_python_rc EQUAL 0)
+      set(DENSA_PYTHON "${candidate}")
+    endif()
+  endif()
+endforeach()
+set(DENSA_PAPER_DIR ${PROJECT_SOURCE_DIR}/examples/paper)
+if(DENSA_PYTHON)
+  add_test(NAME PaperPython.Pytest
+           COMMAND ${DENSA_PYTHON} -m pytest -q -p no:cacheprovider tests
+           WORKING_DIRECTORY ${DENSA_PAPER_DIR})
+  set_tests_properties(PaperPython.Pytest PROPERTIES TIMEOUT 900
+                       ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+  execute_process(COMMAND ${DENSA_PYTHON} -m flake8 --version RESULT_VARIABLE densa_flake8_rc
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(densa_flake8_rc EQUAL 0)
+    add_test(NAME PaperPython.Flake8 COMMAND ${DENSA_PYTHON} -m flake8
+             WORKING_DIRECTORY ${DENSA_PAPER_DIR})
+  else()
+    message(WARNING "flake8 is not installed: examples/paper is not linted "
+                    "(bash .ci/install-deps.sh installs it)")
+  endif()
+else()
+  message(WARNING "no python3 with numpy, scipy, pandas, matplotlib and pytest: the tests of "
+                  "examples/paper are not registered (bash .ci/install-deps.sh installs them)")
+endif()

@@ -34,7 +34,8 @@ def main(argv=None):
                                       "(Fig. 4(b) only)")
     plot.add_argument("--out", required=True, help="directory for PANEL.png and PANEL.pdf")
     fit.add_argument("--json", help="write the fits to this file")
-    panels = sub.add_parser("panels", help="list 'panel sweep' of a target (for reproduce.sh)")
+    panels = sub.add_parser("panels", help="list 'panel sweep runs|table' of a target (for "
+                                           "reproduce.sh: whether it reads the runs' thermo.csv)")
     panels.add_argument("target", nargs="?", default="all")
     estimate = sub.add_parser("estimate", help="runs and time of sweep files")
     estimate.add_argument("sweeps", nargs="+")
@@ -45,7 +46,7 @@ def main(argv=None):
     try:
         if args.command == "panels":
             for p in select(args.target):
-                print(p.name, p.sweep)
+                print(p.name, p.sweep, "runs" if p.needs_runs else "table")
         elif args.command == "estimate":
             run_estimate(args)
         else:

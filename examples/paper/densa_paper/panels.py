@@ -71,7 +71,12 @@ FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig4a")
 def select(target):
     """Panels named by a target: 'all'; a sweep ('fig1fg', 'fig4_mu1': every panel drawn from
     its runs); a panel ('fig2b'); a figure ('fig1', 'fig4a': its panels). Raises KeyError
-    naming the valid targets."""
+    naming the valid targets. A comma-separated list selects the union."""
+    if "," in target:
+        chosen = {}
+        for t in target.split(","):
+            chosen.update({p.name: p for p in select(t)})
+        return list(chosen.values())
     if target == "all":
         return list(PANELS.values())
     chosen = [p for p in PANELS.values() if p.sweep == target]

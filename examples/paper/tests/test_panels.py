@@ -122,5 +122,5 @@ def test_fits_write_no_nan_into_json(tmp_path):
 def test_panels_command_lists_the_sweep_of_each_panel(capsys):
     assert cli.main(["panels", "fig4"]) == 0
     lines = capsys.readouterr().out.split("\n")
-    assert "fig4e fig4_mu1" in lines and "fig4b fig4b" in lines
+    assert "fig4e fig4_mu1 table" in lines and "fig4b fig4b runs" in lines
     assert len(PANELS) == 18

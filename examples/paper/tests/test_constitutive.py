@@ -75,3 +75,21 @@ def test_one_activity_alone_does_not_determine_the_exponent():
     flat = np.full(p.sum(), 0.5)
     degenerate = fit_constitutive(j[p], je[p], flat, 0.01 * flat, th[p], te[p], passive[p])
     assert not degenerate.ok and "function of J alone" in degenerate.reason
+
+
+def test_ordinary_least_squares_biases_the_exponent_where_odr_does_not():
+    """Why the fit is ODR: mu carries noise, and a least-squares fit of ln Theta_s on a noisy
+    ln mu (x's column) attenuates x. Over 200 data sets the least-squares x falls short of the
+    truth by more than its spread allows; the ODR x does not."""
+    rng = np.random.default_rng(35)
+    ols, odr = [], []
+    for _ in range(200):
+        j, je, mu, me, th, te, passive = states(1.65, 2.0, 0.03, rng)
+        odr.append(fit_constitutive(j, je, mu, me, th, te, passive).x.value)
+        z = np.log(j) - np.log(j).mean()
+        a = np.column_stack([-np.log(mu), passive.astype(float), np.vander(z, 4)])
+        s = np.hypot(te / th, me / mu)
+        ols.append(np.linalg.lstsq(a / s[:, None], np.log(th) / s, rcond=None)[0][0])
+    spread = np.std(odr) / np.sqrt(len(odr))
+    assert np.mean(ols) < 1.65 - 5 * spread
+    assert abs(np.mean(odr) - 1.65) < 3 * spread

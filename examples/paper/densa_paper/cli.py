@@ -89,14 +89,18 @@ def run_panels(args):
         print(table.note(), file=sys.stderr)
     if table.states.empty:
         raise InputError(f"{table_path}: no finished run to draw")
-    results = {}
+    results, done = {}, {}
     for panel in chosen:
         kwargs = {"runs_root": args.runs} if panel.needs_runs else {}
         if args.command == "plot":
             fig = panel.plot(table, **kwargs)
             for path in style.save(fig, args.out, panel.name):
                 print(path)
+        elif panel.fit is not None and panel.fit in done:
+            print(f"{panel.name}: {panel.caption}: the fits of {done[panel.fit]}")
+            results[panel.name] = results[done[panel.fit]]
         elif panel.fit is not None:
+            done[panel.fit] = panel.name
             data, lines = panel.fit(table, **kwargs)
             print(f"{panel.name}: {panel.caption}")
             for line in lines:

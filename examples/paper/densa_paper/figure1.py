@@ -221,10 +221,12 @@ def plot_map(table):
 
 def fit_map(table):
     path = locus(table)
-    lines = [f"F_a = {p['F_a']:.3g}: lowest eta_r at tau_p = "
-             f"{format_pm(p['tau_p'], p['tau_p_err']) if p['fitted'] else p['tau_p']:}"
-             f" (eta_r = {format_pm(p['eta_r'], p['eta_r_err'])})"
-             f"{'' if p['fitted'] else ' [grid point: ' + p['reason'] + ']'}" for p in path]
+    lines = []
+    for p in path:
+        where = format_pm(p["tau_p"], p["tau_p_err"]) if p["fitted"] else f"{p['tau_p']:.3g}"
+        text = (f"F_a = {p['F_a']:.3g}: lowest eta_r at tau_p = {where} "
+                f"(eta_r = {format_pm(p['eta_r'], p['eta_r_err'])})")
+        lines.append(text if p["fitted"] else f"{text} [the grid point: {p['reason']}]")
     s = table.states[~is_passive(table.states)]
     y, _ = table.value("eta_r", s)
     if np.any(np.isfinite(y)):
@@ -274,14 +276,15 @@ def plot_g(table):
 
 def fit_collapse(table):
     """k over all active states and over the lower and upper halves in F_a^2 tau_p (split at
-    its median, the median's own states in both halves)."""
+    its median; states within 1 % of the median, as on a line of constant F_a^2 tau_p with F_a
+    rounded, in both halves)."""
     fa, tau, y, e = _collapse_data(table)
     results, lines = {}, []
     t2 = fa ** 2 * tau
     median = float(np.median(t2)) if len(t2) else math.nan
     for name, mask in (("all", np.ones(len(fa), bool)),
-                       ("small F_a^2 tau_p", t2 <= median * (1 + 1e-9)),
-                       ("large F_a^2 tau_p", t2 >= median * (1 - 1e-9))):
+                       ("small F_a^2 tau_p", t2 <= median * 1.01),
+                       ("large F_a^2 tau_p", t2 >= median / 1.01)):
         fit = fit_collapse_exponent(fa[mask], tau[mask], y[mask], e[mask])
         s2 = collapse_cost(2, fa[mask], tau[mask], y[mask], e[mask])[0] if mask.any() else math.nan
         s4 = collapse_cost(4, fa[mask], tau[mask], y[mask], e[mask])[0] if mask.any() else math.nan

@@ -66,10 +66,19 @@ int run_analyze(const AnalyzeArgs& a) {
   }
   if (frames == 0)
     throw InputError(fmt::format("no particle frame in the strain window [{}, {}]", from, a.to));
+  if (!(corr.pairs_from(a.r_min) > 0.0))
+    throw InputError(fmt::format(
+        "--rmin {}: c(r) has no pair at r >= {} to fit xi (its bins reach r = L/2 = {:.4g})",
+        a.r_min, a.r_min, corr.r_max()));
   const fs::path out = a.out.empty() ? dir / "velocity_correlation_frames.csv" : fs::path(a.out);
   io::write_velocity_correlation(out, corr);
-  std::cout << fmt::format("{} frames in strain [{:.4g}, {:.4g}]: xi = {:.4g} (fit from r = {})\n",
-                           frames, from, std::min(a.to, last), corr.fit_length(a.r_min), a.r_min);
+  const auto xi = corr.fit_length(a.r_min);
+  std::cout << fmt::format("{} frames in strain [{:.4g}, {:.4g}]: xi = {} (fit from r = {})\n",
+                           frames, from, std::min(a.to, last),
+                           xi ? fmt::format("{:.4g}", *xi) : std::string("n/a"), a.r_min);
+  if (!xi)
+    std::cout << "warning: no exponential fit: fewer than 3 bins from --rmin stay above 5 % of "
+                 "the first, or c(r) does not decay\n";
   std::cout << fmt::format("c(r) written to {}\n", out.string());
   return 0;
 }

@@ -31,7 +31,10 @@ void validate_output(const engine::Parameters& p) {
   for (const auto& [key, v] : cadences)
     if (!(v >= 0.0) || !std::isfinite(v))
       throw InputError(fmt::format("{} must be >= 0 (got {})", key, v));
-  if (p.analysis.blocks < 1) throw InputError("analysis.blocks must be >= 1");
+  if (p.analysis.blocks < 2)
+    throw InputError(
+        fmt::format("analysis.blocks must be >= 2 (got {}): an error bar needs at least two blocks",
+                    p.analysis.blocks));
   if (p.analysis.theta_blocks < 1 || p.analysis.theta_blocks > 64)
     throw InputError("analysis.theta_blocks must be in [1, 64]");
   if (p.analysis.correlation_bins < 1 || p.analysis.correlation_bins > 100000)

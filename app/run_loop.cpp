@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "app/steady_report.hpp"
 #include "engine/errors.hpp"
 #include "engine/thermo.hpp"
 #include "io/config.hpp"
@@ -36,11 +37,12 @@ void print_thermo_header(std::ostream& log) {
 }
 
 void print_thermo(std::ostream& log, const engine::ThermoSample& s) {
-  log << fmt::format(
+  const std::string line = fmt::format(
       "{:>10.4f} {:>10.4g} {:>10.4g} {:>10.4g} {:>11.4g} {:>8.3f} {:>8.4f} {:>10.4g} "
       "{:>10.3g}\n",
       s.strain, s.eta_r, s.eta_r_contact, s.eta_r_hydro, s.pressure, s.z, s.mu, s.theta_s,
       s.max_overlap);
+  log << mark_undefined(line);
   log.flush();
 }
 
@@ -73,17 +75,7 @@ void print_end_summary(std::ostream& log, const io::RunTimings& t, const nlohman
       {"Integ", k.integrate}, {"Output", k.output}, {"Other", std::max(0.0, total - k.total())}};
   for (const auto& [name, s] : rows)
     log << fmt::format("{:<8} | {:>10.4f} | {:>7.2f}\n", name, s, 100.0 * s / total);
-  const auto& st = summary["steady"];
-  if (st.contains("eta_r")) {
-    const auto& e = st["eta_r"];
-    log << fmt::format("\nSteady state over strain [{:.3g}, {:.3g}] ({} samples):\n",
-                       e["window"][0].get<double>(), e["window"][1].get<double>(),
-                       e["samples"].get<int>());
-    for (const char* q :
-         {"eta_r", "eta_r_contact", "eta_r_hydro", "pressure", "mu", "J", "z", "n_fc", "theta_s"})
-      log << fmt::format("  {:<14} = {:.5g} +- {:.2g}\n", q, st[q]["mean"].get<double>(),
-                         st[q]["err"].get<double>());
-  }
+  print_steady_state(log, summary);
   log.flush();
 }
 
@@ -131,7 +123,8 @@ int run_loop(RunContext& ctx) {
         print_thermo(log, s);
       }
     }
-    if (!first && due(k_corr) && sim.strain() >= steady_from - 1e-12)
+    if (!first && due(k_corr) &&
+        (p.shear.rate > 0.0 ? sim.strain() : sim.time()) >= steady_from - 1e-12)
       ctx.state.correlation.add_sample(sim.particles().position, engine::nonaffine_velocities(sim),
                                        sim.box());
     const bool want_vtk = (first && !ctx.resumed && k_vtk > 0) || (!first && due(k_vtk));

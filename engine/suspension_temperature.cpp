@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace densa::engine {
 
@@ -32,7 +33,7 @@ double block_velocity_fluctuation(const std::vector<Vec3>& position, const std::
     sum += std::sqrt(sq[b] / count[b]);
     ++used;
   }
-  return used > 0 ? sum / used : 0.0;
+  return used > 0 ? sum / used : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace densa::engine

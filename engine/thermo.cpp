@@ -1,6 +1,7 @@
 #include "engine/thermo.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "engine/pair_forces.hpp"
 #include "engine/stress.hpp"
@@ -63,13 +64,14 @@ std::vector<Vec3> nonaffine_velocities(const Simulation& sim) {
 }
 
 ThermoSample compute_thermo(const Simulation& sim) {
+  constexpr double undefined = std::numeric_limits<double>::quiet_NaN();
   const Parameters& prm = sim.params();
   ThermoSample s;
   s.strain = sim.strain();
   s.time = sim.time();
   const StressParts st = compute_stress(sim);
   const double eta = prm.fluid.viscosity, rate = prm.shear.rate;
-  const double scale = rate > 0.0 ? 1.0 / (eta * rate) : 0.0;
+  const double scale = rate > 0.0 ? 1.0 / (eta * rate) : undefined;
   s.eta_r_contact = st.contact.t[0][1] * scale;
   s.eta_r_hydro = (st.hydro.t[0][1] + st.drag.t[0][1]) * scale;
   s.eta_r = 1.0 + s.eta_r_contact + s.eta_r_hydro;
@@ -79,8 +81,8 @@ ThermoSample compute_thermo(const Simulation& sim) {
   s.pressure = -particle.trace() / 3.0;
   s.N1 = particle.t[0][0] - particle.t[1][1];
   s.N2 = particle.t[1][1] - particle.t[2][2];
-  s.mu = s.pressure != 0.0 ? s.sigma_xy / s.pressure : 0.0;
-  s.J = s.pressure != 0.0 ? eta * rate / s.pressure : 0.0;
+  s.mu = s.pressure > 0.0 ? s.sigma_xy / s.pressure : undefined;
+  s.J = s.pressure > 0.0 ? eta * rate / s.pressure : undefined;
   s.sigma_active_xy = st.active.t[0][1];
   s.pressure_active = -st.active.trace() / 3.0;
 
@@ -96,7 +98,7 @@ ThermoSample compute_thermo(const Simulation& sim) {
   s.z = 2.0 * static_cast<double>(contacts) / n;
   s.n_fc = prm.contact.friction > 0.0 ? s.z : 0.0;
   s.sliding_fraction =
-      contacts > 0 ? static_cast<double>(sliding) / static_cast<double>(contacts) : 0.0;
+      contacts > 0 ? static_cast<double>(sliding) / static_cast<double>(contacts) : undefined;
   s.max_overlap = sim.last_force_stats().max_overlap;
 
   const auto v = nonaffine_velocities(sim);

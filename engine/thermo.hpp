@@ -5,6 +5,9 @@
 //   N1 = s_xx - s_yy, N2 = s_yy - s_zz of sigma^c + sigma^h; mu = sigma_xy / P; J = eta_f rate/P;
 //   z = 2 N_contacts / N; n_fc = z if mu_p > 0 else 0 (frictional contacts per particle);
 //   sliding = fraction of contacts at the Coulomb limit; theta_s (engine/suspension_temperature).
+// A ratio without a denominator is undefined, NaN (docs/model.md "Undefined values"): the
+// viscosities when rate = 0, mu, J and theta_s when P <= 0, the sliding fraction without
+// contacts. J = 0 at rate = 0 (P > 0) is a value.
 #pragma once
 
 #include <string>

@@ -30,7 +30,14 @@ void VelocityCorrelation::add_sample(const std::vector<Vec3>& position, const st
   ++samples_;
 }
 
-double VelocityCorrelation::fit_length(double r_min, double floor) const {
+double VelocityCorrelation::pairs_from(double r_min) const {
+  double pairs = 0.0;
+  for (int b = 0; b < bins(); ++b)
+    if (bin_centre(b) >= r_min) pairs += count_[b];
+  return pairs;
+}
+
+std::optional<double> VelocityCorrelation::fit_length(double r_min, double floor) const {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int m = 0;
   double first = 0.0;
@@ -39,7 +46,7 @@ double VelocityCorrelation::fit_length(double r_min, double floor) const {
     if (r < r_min || count_[b] <= 0) continue;
     const double c = value(b);
     if (m == 0) {
-      if (c <= 0.0) return 0.0;
+      if (c <= 0.0) return std::nullopt;
       first = c;
     }
     if (c <= floor * first) break;
@@ -50,9 +57,10 @@ double VelocityCorrelation::fit_length(double r_min, double floor) const {
     sxy += r * y;
     ++m;
   }
-  if (m < 3) return 0.0;
+  if (m < 3) return std::nullopt;
   const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
-  return slope < 0.0 ? -1.0 / slope : 0.0;
+  if (!(slope < 0.0)) return std::nullopt;
+  return -1.0 / slope;
 }
 
 }  // namespace densa::engine

@@ -5,6 +5,8 @@
 // length xi from a fit c(r) ~ A exp(-r/xi).
 #pragma once
 
+#include <limits>
+#include <optional>
 #include <vector>
 
 #include "engine/lees_edwards_box.hpp"
@@ -22,14 +24,23 @@ class VelocityCorrelation {
 
   int bins() const { return static_cast<int>(sum_.size()); }
   double bin_centre(int b) const { return (b + 0.5) * r_max_ / bins(); }
-  double value(int b) const { return count_[b] > 0 ? sum_[b] / count_[b] : 0.0; }
+  // c(r) of bin b; NaN for a bin without pairs.
+  double value(int b) const {
+    return count_[b] > 0 ? sum_[b] / count_[b] : std::numeric_limits<double>::quiet_NaN();
+  }
   double pair_count(int b) const { return count_[b]; }
   int samples() const { return samples_; }
-  double mean_square() const { return samples_ > 0 ? msq_ / samples_ : 0.0; }
+  // <|u|^2> over the samples; NaN before the first.
+  double mean_square() const {
+    return samples_ > 0 ? msq_ / samples_ : std::numeric_limits<double>::quiet_NaN();
+  }
+  // Pairs counted in the bins whose centre lies at or beyond r_min.
+  double pairs_from(double r_min) const;
 
   // Least-squares fit of ln c(r) = ln A - r/xi over the bins from r_min while c stays above
-  // `floor` times its first fitted value. Returns 0 when fewer than 3 bins qualify.
-  double fit_length(double r_min, double floor = 0.05) const;
+  // `floor` times its first fitted value. None when fewer than 3 bins qualify or c does not
+  // decay.
+  std::optional<double> fit_length(double r_min, double floor = 0.05) const;
 
   // Raw accumulators (checkpoints).
   std::vector<double>& sums() { return sum_; }

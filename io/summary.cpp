@@ -2,12 +2,17 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <fstream>
+#include <fmt/ranges.h>
 
-#include "engine/block_average.hpp"
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <optional>
+
 #include "engine/errors.hpp"
+#include "engine/steady_average.hpp"
 #include "io/config.hpp"
+#include "io/csv_number.hpp"
 
 namespace densa::io {
 
@@ -38,11 +43,45 @@ nlohmann::json thread_phases_json(const std::vector<engine::ThreadPhases>& now,
 
 SteadyWindow steady_window(const engine::Parameters& p,
                            const std::vector<engine::ThermoSample>& rows) {
+  // The run's clock: strain, or time when shear.rate = 0 (the strain stays 0).
+  auto clock = [&](const engine::ThermoSample& r) {
+    return p.shear.rate > 0.0 ? r.strain : r.time;
+  };
   SteadyWindow w;
-  w.end = rows.empty() ? 0.0 : rows.back().strain;
-  w.start = p.analysis.steady_start >= 0.0 ? p.analysis.steady_start : 0.5 * w.end;
+  const double last = rows.empty() ? 0.0 : clock(rows.back());
+  w.start = p.analysis.steady_start >= 0.0 ? p.analysis.steady_start : 0.5 * last;
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    if (clock(rows[r]) >= w.start - 1e-12) w.rows.push_back(r);
+  if (!w.rows.empty()) w.strains = {{clock(rows[w.rows.front()]), clock(rows[w.rows.back()])}};
   return w;
 }
+
+namespace {
+nlohmann::json or_null(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json steady_entry(const engine::SteadyAverage& a, const SteadyWindow& w) {
+  const engine::BlockingError& e = a.error;
+  nlohmann::json level = nullptr, blocks = nullptr, independent = nullptr;
+  if (e.level) {
+    level = *e.level;
+    blocks = e.blocks();
+    if (e.plateau) independent = e.blocks();
+  }
+  return {{"mean", or_null(a.mean)},
+          {"err", or_null(e.err)},
+          {"err_naive", or_null(e.err_naive)},
+          {"plateau", e.plateau},
+          {"level", level},
+          {"blocks", blocks},
+          {"independent_blocks", independent},
+          {"samples", a.samples},
+          {"undefined", a.undefined},
+          {"window", w.strains ? nlohmann::json::array({w.strains->first, w.strains->second})
+                               : nlohmann::json(nullptr)}};
+}
+}  // namespace
 
 nlohmann::json make_summary(const engine::Parameters& p,
                             const std::vector<engine::ThermoSample>& rows,
@@ -51,29 +90,64 @@ nlohmann::json make_summary(const engine::Parameters& p,
   nlohmann::json j;
   j["version"] = DENSA_VERSION;
   j["status"] = status;
+  std::vector<std::string> warnings;
   const SteadyWindow w = steady_window(p, rows);
+  const int min_blocks = static_cast<int>(p.analysis.blocks);
   const auto& cols = engine::thermo_columns();
   nlohmann::json steady = nlohmann::json::object();
+  std::vector<std::string> no_plateau, undefined;
   for (std::size_t c = 0; c < cols.size(); ++c) {
-    if (cols[c] == "strain" || cols[c] == "time") continue;
+    if (cols[c] == "strain" || cols[c] == "time" || cols[c] == "step") continue;  // the clock
     std::vector<double> x;
-    for (const auto& r : rows)
-      if (r.strain >= w.start - 1e-12) x.push_back(engine::thermo_value(r, c));
-    const auto e = engine::block_average(x, static_cast<int>(p.analysis.blocks));
-    steady[cols[c]] = {{"mean", e.mean},
-                       {"err", e.err},
-                       {"window", {w.start, w.end}},
-                       {"samples", e.samples},
-                       {"blocks", e.blocks}};
+    x.reserve(w.rows.size());
+    for (std::size_t r : w.rows) x.push_back(engine::thermo_value(rows[r], c));
+    const auto a = engine::steady_average(x, min_blocks);
+    steady[cols[c]] = steady_entry(a, w);
+    if (a.error.err && !a.error.plateau) no_plateau.push_back(cols[c]);
+    if (a.undefined > 0)
+      undefined.push_back(fmt::format("{} ({} of {})", cols[c], a.undefined, x.size()));
   }
   j["steady"] = steady;
+  if (!w.strains) {
+    warnings.push_back(fmt::format(
+        "no thermo row in the steady window ({} >= {:.6g}; the run ends at {:.6g}): no "
+        "steady-state averages",
+        p.shear.rate > 0.0 ? "strain" : "time", w.start,
+        rows.empty() ? 0.0 : (p.shear.rate > 0.0 ? rows.back().strain : rows.back().time)));
+  } else if (static_cast<std::int64_t>(w.rows.size()) < min_blocks) {
+    warnings.push_back(fmt::format(
+        "the steady window [{:.6g}, {:.6g}] holds {} thermo row(s), fewer than analysis.blocks = "
+        "{}: no error bars",
+        w.strains->first, w.strains->second, w.rows.size(), min_blocks));
+  }
+  if (!no_plateau.empty())
+    warnings.push_back(fmt::format(
+        "the blocking error reached no plateau for {}: the steady window is too short for their "
+        "correlation and their err is a lower bound (run longer, or compare independent seeds)",
+        fmt::join(no_plateau, ", ")));
+  if (!undefined.empty())
+    warnings.push_back(fmt::format("undefined (NaN) rows left out of the averages: {}",
+                                   fmt::join(undefined, ", ")));
   j["config"] = config_to_json(p);
   j["effective_temperature"] = {{"Fa2_tau", p.active.force * p.active.force * p.active.persistence},
                                 {"Fa4_tau", std::pow(p.active.force, 4) * p.active.persistence}};
   const double a_s = std::min(p.system.radius_small, p.system.radius_large);
-  j["velocity_correlation"] = {{"samples", corr.samples()},
-                               {"xi", corr.fit_length(2.0 * a_s)},
-                               {"file", "velocity_correlation.csv"}};
+  const std::optional<double> xi =
+      corr.samples() > 0 ? corr.fit_length(2.0 * a_s) : std::optional<double>{};
+  j["velocity_correlation"] = {
+      {"samples", corr.samples()},
+      {"xi", or_null(xi)},
+      {"file", corr.samples() > 0 ? nlohmann::json("velocity_correlation.csv") : nullptr}};
+  if (p.analysis.correlation_every > 0.0 && corr.samples() == 0)
+    warnings.push_back(
+        "no c(r) sample in the steady window: velocity_correlation.csv is not written and xi is "
+        "null");
+  else if (corr.samples() > 0 && !xi)
+    warnings.push_back(fmt::format(
+        "xi is null: c(r) from r = 2 a_s = {:.3g} gives fewer than 3 bins above 5 % of its first "
+        "value for the exponential fit",
+        2.0 * a_s));
+  j["warnings"] = warnings;
   const auto& k = t.kernels;
   j["timings"] = {
       {"steps", t.steps},
@@ -113,10 +187,12 @@ void write_text_file(const std::filesystem::path& file, const std::string& text)
 void write_velocity_correlation(const std::filesystem::path& file,
                                 const engine::VelocityCorrelation& corr) {
   std::string s = "r,c,c_normalized,pairs\n";
+  // c and c / <|u|^2> are NaN in a bin without pairs (and c_normalized without motion).
   const double msq = corr.mean_square();
   for (int b = 0; b < corr.bins(); ++b)
-    s += fmt::format("{:.6g},{:.8g},{:.8g},{:.0f}\n", corr.bin_centre(b), corr.value(b),
-                     msq > 0 ? corr.value(b) / msq : 0.0, corr.pair_count(b));
+    s += fmt::format(
+        "{},{},{},{:.0f}\n", csv_number(corr.bin_centre(b), 6), csv_number(corr.value(b), 8),
+        csv_number(msq > 0 ? corr.value(b) / msq : std::nan(""), 8), corr.pair_count(b));
   write_text_file(file, s);
 }
 

@@ -1,12 +1,17 @@
-// summary.json (SPEC §3) and velocity_correlation.csv.
-//   steady.<quantity> = {mean, err, window: [g0, g1]} from block averages of the thermo rows in
-//   the steady window; config (as run); version; timings; effective temperatures
-//   F_a^2 tau_p and F_a^4 tau_p (the paper's collapse variables); velocity_correlation.xi.
+// summary.json and velocity_correlation.csv.
+//   steady.<quantity> = {mean, err, err_naive, plateau, level, blocks, independent_blocks,
+//   samples, undefined, window: [g0, g1]}: the mean of every defined thermo row in the steady
+//   window and its blocking error (engine/steady_average.hpp); window the strains of the first
+//   and last row used; null where there is no data. config (as run); version; timings;
+//   effective temperatures F_a^2 tau_p and F_a^4 tau_p (the paper's collapse variables);
+//   velocity_correlation {samples, xi, file} (null when not fitted / not written); warnings.
 #pragma once
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/kernel_timers.hpp"
@@ -49,11 +54,13 @@ struct RunTimings {
 };
 
 struct SteadyWindow {
-  double start = 0.0;
-  double end = 0.0;
+  double start = 0.0;                                // analysis.steady_start, or half the run
+  std::vector<std::size_t> rows;                     // the rows at or after `start`
+  std::optional<std::pair<double, double>> strains;  // of the first and last; none if empty
 };
 
-// Window [steady_start (or half the run), last strain].
+// The thermo rows from steady_start (negative: half of the last row's strain) to the end; in
+// time rather than strain when shear.rate = 0.
 SteadyWindow steady_window(const engine::Parameters& p,
                            const std::vector<engine::ThermoSample>& rows);
 

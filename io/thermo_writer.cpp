@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/errors.hpp"
+#include "io/csv_number.hpp"
 
 namespace densa::io {
 
@@ -79,8 +80,10 @@ ThermoWriter ThermoWriter::resume(const std::filesystem::path& file, double stra
 void ThermoWriter::write(const engine::ThermoSample& s) {
   const auto& cols = engine::thermo_columns();
   std::string line;
-  for (std::size_t k = 0; k < cols.size(); ++k)
-    line += fmt::format("{}{:.10g}", k ? "," : "", engine::thermo_value(s, k));
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    if (k) line += ',';
+    line += csv_number(engine::thermo_value(s, k), 10);
+  }
   out_ << line << '\n';
   out_.flush();
 }

@@ -1,5 +1,6 @@
-// thermo.csv: one header row, one row per thermo sample (pandas-readable). On resume the file
-// is truncated after the last row at or before the checkpoint strain, then appended.
+// thermo.csv: one header row, one row per thermo sample (pandas-readable; an undefined value is
+// NaN). On resume the file is truncated after the last row at or before the checkpoint strain,
+// then appended.
 #pragma once
 
 #include <filesystem>

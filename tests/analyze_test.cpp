@@ -31,6 +31,12 @@ TEST(Analyze, ReproducesTheRunsVelocityCorrelationFromItsFrames) {
   ASSERT_FALSE(original.empty());
   EXPECT_EQ(original, read_file(dir / "again.csv"));
   EXPECT_EQ(densa("analyze " + (dir / "nothing").string()), 2);
+  // A fit start beyond every pair (c(r) reaches L/2): refused, nothing written.
+  const auto far = testing_support::run_densa("analyze " + (dir / "run").string() +
+                                              " --rmin 100 --out " + (dir / "far.csv").string());
+  EXPECT_EQ(far.code, 2) << far.output;
+  EXPECT_NE(far.output.find("--rmin 100"), std::string::npos) << far.output;
+  EXPECT_FALSE(fs::exists(dir / "far.csv"));
 }
 
 }  // namespace

@@ -83,8 +83,9 @@ TEST(VelocityCorrelation, ExponentiallyCorrelatedFieldGivesItsLength) {
     }
     corr.add_sample(pos, v, box);
   }
-  const double xi = corr.fit_length(0.5, 0.1);
-  EXPECT_NEAR(xi, ell, 0.2 * ell);
+  const auto xi = corr.fit_length(0.5, 0.1);
+  ASSERT_TRUE(xi);
+  EXPECT_NEAR(*xi, ell, 0.2 * ell);
   EXPECT_NEAR(corr.mean_square(), 3.0, 0.3);
 }
 
@@ -94,7 +95,7 @@ TEST(VelocityCorrelation, FitRecoversTheLengthOfAnExactExponential) {
     corr.sums()[b] = 5.0 * std::exp(-corr.bin_centre(b) / 1.7);
     corr.counts()[b] = 1.0;
   }
-  EXPECT_NEAR(corr.fit_length(0.0, 0.01), 1.7, 1e-9);
+  EXPECT_NEAR(corr.fit_length(0.0, 0.01).value_or(0.0), 1.7, 1e-9);
 }
 
 }  // namespace

@@ -19,7 +19,10 @@ import json, math, sys
 out = sys.argv[1]
 a = json.load(open(f"{out}/rate_1e-3/summary.json"))["steady"]["eta_r"]
 b = json.load(open(f"{out}/rate_5e-4/summary.json"))["steady"]["eta_r"]
+if None in (a["mean"], b["mean"], a["err"], b["err"]):
+    sys.exit(f"no steady-state eta_r with an error bar to compare: {a} / {b}")
+flag = "" if a["plateau"] and b["plateau"] else "  (an error without plateau: a lower bound)"
 d = (a["mean"] - b["mean"]) / math.hypot(a["err"], b["err"])
 print(f"rate 1e-3: eta_r = {a['mean']:.4g} +- {a['err']:.2g}   rate 5e-4: eta_r = {b['mean']:.4g} +- {b['err']:.2g}"
-      f"   difference = {d:+.2f} combined standard errors")
+      f"   difference = {d:+.2f} combined standard errors{flag}")
 PY

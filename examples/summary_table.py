@@ -1,9 +1,20 @@
 #!/usr/bin/env python3
-"""Prints the steady-state table of one or more densa summary.json files."""
+"""Prints the steady-state table of one or more densa summary.json files.
+
+A quantity without data reads "n/a"; an error bar whose blocking analysis reached no plateau
+(a lower bound: the window is too short for the correlation) is marked "*".
+"""
 import json
 import sys
 
 QUANTITIES = ["eta_r", "eta_r_contact", "eta_r_hydro", "pressure", "mu", "J", "z", "n_fc", "theta_s"]
+
+
+def cell(e):
+    if e["mean"] is None:
+        return f"{'n/a':>20s}"
+    err = "n/a" if e["err"] is None else f"{e['err']:.2g}" + ("" if e["plateau"] else "*")
+    return f"{e['mean']:>11.4g} ± {err:<6s}"
 
 
 def main(paths):
@@ -13,10 +24,13 @@ def main(paths):
             s = json.load(f)
         st = s["steady"]
         w = st["eta_r"]["window"]
+        window = "no window" if w is None else f"[{w[0]:.2g}, {w[1]:.2g}]"
         name = path.split("/")[-2] if "/" in path else path
-        cells = " ".join(f"{st[q]['mean']:>11.4g} ± {st[q]['err']:<6.2g}" for q in QUANTITIES)
-        xi = s.get("velocity_correlation", {}).get("xi", 0.0)
-        print(f"{name:28s} [{w[0]:.2g}, {w[1]:.2g}] {cells} {xi:7.3g}   {s.get('status', '')[:40]}")
+        cells = " ".join(cell(st[q]) for q in QUANTITIES)
+        xi = s.get("velocity_correlation", {}).get("xi")
+        xi = "n/a" if xi is None else f"{xi:.3g}"
+        print(f"{name:28s} {window:>11s} {cells} {xi:>7s}   {s.get('status', '')[:40]}")
+    print("* no plateau of the blocking error: a lower bound (docs/model.md, steady-state statistics)")
 
 
 if __name__ == "__main__":

@@ -52,7 +52,7 @@ SteadyWindow steady_window(const engine::Parameters& p,
   w.start = p.analysis.steady_start >= 0.0 ? p.analysis.steady_start : 0.5 * last;
   for (std::size_t r = 0; r < rows.size(); ++r)
     if (clock(rows[r]) >= w.start - 1e-12) w.rows.push_back(r);
-  if (!w.rows.empty()) w.strains = {{clock(rows[w.rows.front()]), clock(rows[w.rows.back()])}};
+  if (!w.rows.empty()) w.span = {{clock(rows[w.rows.front()]), clock(rows[w.rows.back()])}};
   return w;
 }
 
@@ -78,8 +78,8 @@ nlohmann::json steady_entry(const engine::SteadyAverage& a, const SteadyWindow& 
           {"independent_blocks", independent},
           {"samples", a.samples},
           {"undefined", a.undefined},
-          {"window", w.strains ? nlohmann::json::array({w.strains->first, w.strains->second})
-                               : nlohmann::json(nullptr)}};
+          {"window", w.span ? nlohmann::json::array({w.span->first, w.span->second})
+                            : nlohmann::json(nullptr)}};
 }
 }  // namespace
 
@@ -108,7 +108,7 @@ nlohmann::json make_summary(const engine::Parameters& p,
       undefined.push_back(fmt::format("{} ({} of {})", cols[c], a.undefined, x.size()));
   }
   j["steady"] = steady;
-  if (!w.strains) {
+  if (!w.span) {
     warnings.push_back(fmt::format(
         "no thermo row in the steady window ({} >= {:.6g}; the run ends at {:.6g}): no "
         "steady-state averages",
@@ -118,7 +118,7 @@ nlohmann::json make_summary(const engine::Parameters& p,
     warnings.push_back(fmt::format(
         "the steady window [{:.6g}, {:.6g}] holds {} thermo row(s), fewer than analysis.blocks = "
         "{}: no error bars",
-        w.strains->first, w.strains->second, w.rows.size(), min_blocks));
+        w.span->first, w.span->second, w.rows.size(), min_blocks));
   }
   if (!no_plateau.empty())
     warnings.push_back(fmt::format(

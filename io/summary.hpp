@@ -54,9 +54,9 @@ struct RunTimings {
 };
 
 struct SteadyWindow {
-  double start = 0.0;                                // analysis.steady_start, or half the run
-  std::vector<std::size_t> rows;                     // the rows at or after `start`
-  std::optional<std::pair<double, double>> strains;  // of the first and last; none if empty
+  double start = 0.0;                             // analysis.steady_start, or half the run
+  std::vector<std::size_t> rows;                  // the rows at or after `start`
+  std::optional<std::pair<double, double>> span;  // clock of the first and last; none if empty
 };
 
 // The thermo rows from steady_start (negative: half of the last row's strain) to the end; in

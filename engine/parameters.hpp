@@ -68,7 +68,7 @@ struct OutputParams {
 
 struct AnalysisParams {
   double steady_start = -1.0;      // strain where the steady window starts; < 0: half of the run
-  std::int64_t blocks = 8;         // block averages for the error bars
+  std::int64_t blocks = 8;         // fewest blocks of a blocking level for the error bars (>= 2)
   std::int64_t theta_blocks = 4;   // n_b, blocks per side for the suspension temperature
   double correlation_every = 0.1;  // strain between c(r) samples in the steady window (0: off)
   std::int64_t correlation_bins = 40;

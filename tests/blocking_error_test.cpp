@@ -97,9 +97,11 @@ TEST(BlockingError, CorrelatedSeriesMatchesTheAnalyticVarianceOfTheMean) {
 
 TEST(BlockingError, ErrorBarsOfCorrelatedSeriesCoverTheTrueMeanTwoTimesInThree) {
   // 400 AR(1) series of 4096 samples, true mean 0: |mean| < err should hold with the
-  // probability of a Student t with (blocks - 1) degrees of freedom within +-1 (0.67 for 16
-  // blocks); binomial sd sqrt(0.67 * 0.33 / 400) = 0.024, tolerance 4 of them. The naive error
-  // (samples taken as independent) covers it far less often (~0.18).
+  // probability of a Student t with (blocks - 1) degrees of freedom within +-1 (0.67 for the
+  // 16-32 blocks the criterion picks here), a little less from the bias of blocks of 128-256
+  // samples (-2 to -4 % in err); binomial sd sqrt(0.67 * 0.33 / 400) = 0.024, tolerance 4 of
+  // them. The naive error (samples taken as independent) covers it far less often: the
+  // probability of a normal within +-1/sqrt(19), 0.18.
   std::mt19937_64 rng(3);
   int covered = 0, covered_naive = 0, plateaus = 0;
   const int series = 400;

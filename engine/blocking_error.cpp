@@ -37,12 +37,17 @@ BlockingError blocking_error(const std::vector<double>& samples, int min_blocks)
   e.err_naive = e.levels.front().err;
   const double n = static_cast<double>(samples.size());
   const double err0 = e.levels.front().err;
+  // A series constant but for rounding (err_0 within 1e-12 of its size, e.g. the Einstein
+  // term 5 phi/2 summed over the particles) has nothing to block: settled at level 0.
+  double mean = 0.0;
+  for (double v : samples) mean += v / n;
+  const bool constant = err0 <= 1e-12 * std::abs(mean);
   for (const BlockingLevel& l : e.levels) {
     if (l.blocks < min_blocks) break;
     e.level = l.level;
     e.err = l.err;
-    // B^3 > 2 n (err_k / err_0)^4 with B = 2^k; a constant series (err_0 = 0) is settled at once.
-    const double ratio = err0 > 0.0 ? l.err / err0 : 0.0;
+    // B^3 > 2 n (err_k / err_0)^4 with B = 2^k.
+    const double ratio = constant ? 0.0 : l.err / err0;
     if (std::pow(2.0, 3.0 * l.level) > 2.0 * n * std::pow(ratio, 4)) {
       e.plateau = true;
       break;

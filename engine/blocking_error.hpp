@@ -9,7 +9,8 @@
 // block length B = 2^k (Comput. Phys. Commun. 156, 143 (2004) Eq. 47; Phys. Rev. E 83, 066706
 // (2011) Eq. 14):  B^3 > 2 n (err_k / err_0)^4,  among the levels with at least `min_blocks`
 // blocks. When none satisfies it the series is too short for its correlation: the estimate from
-// the deepest such level is reported as a lower bound, with plateau = false.
+// the deepest such level is reported as a lower bound, with plateau = false. A series constant
+// but for rounding (err_0 <= 1e-12 |mean|) is settled at level 0.
 #pragma once
 
 #include <cstdint>

@@ -149,6 +149,15 @@ TEST(BlockingError, AConstantSeriesIsKnownExactly) {
   EXPECT_EQ(*e.err, 0.0);
   EXPECT_TRUE(e.plateau);
   EXPECT_EQ(e.level.value_or(-1), 0);
+  // Constant but for rounding that changes every 100 rows (a sum of equal terms in an order
+  // that changes with the neighbour list): the same, not "no plateau".
+  std::vector<double> rounded(851, 1.25);
+  for (std::size_t k = 0; k < rounded.size(); ++k)
+    if ((k / 100) % 2) rounded[k] = std::nextafter(1.25, 2.0);
+  const auto r = engine::blocking_error(rounded, 8);
+  EXPECT_TRUE(r.plateau);
+  EXPECT_EQ(r.level.value_or(-1), 0);
+  EXPECT_LT(r.err.value_or(1.0), 1e-15);
 }
 
 }  // namespace

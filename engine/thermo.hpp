@@ -6,6 +6,9 @@
 //   z = 2 N_contacts / N; n_fc = z if mu_p > 0 else 0 (frictional contacts per particle);
 //   z_nonsliding = 2 N_nonsliding / N if mu_p > 0 else 0 (contacts under the Coulomb limit);
 //   sliding = fraction of contacts at the Coulomb limit; theta_s (engine/suspension_temperature).
+// A ratio without a denominator is undefined, NaN (docs/model.md "Undefined values"): the
+// viscosities when rate = 0, mu, J and theta_s when P <= 0, the sliding fraction without
+// contacts. J = 0 at rate = 0 (P > 0) is a value.
 #pragma once
 
 #include <string>

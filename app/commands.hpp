@@ -1,5 +1,10 @@
-// The subcommands of the `densa` program. Each returns the process exit code (SPEC §3):
-// 0 success, 2 bad input, 3 a run that failed physically.
+// The subcommands of the `densa` program. Each returns the process exit code (README "Exit
+// codes"): 0 success, 2 bad input, 3 a run that failed physically, 4 interrupted by SIGTERM or
+// SIGINT after writing a checkpoint.
+//
+// A run directory belongs to one run: `run` refuses one that holds a run's outputs
+// (io/run_directory.hpp) unless `overwrite`, which removes them first; `run` and `resume` hold
+// DIR/densa.lock while they write (io/run_lock.hpp).
 #pragma once
 
 #include <optional>
@@ -16,6 +21,7 @@ struct RunArgs {
   std::string out;
   int threads = 0;
   bool force = false;
+  bool overwrite = false;
 };
 
 struct ResumeArgs {

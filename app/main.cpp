@@ -1,5 +1,6 @@
 // densa — sheared dense suspensions of frictional, active spheres. The entry point only parses
-// the command line and maps errors to exit codes (SPEC §3); the work is in app/commands.cpp.
+// the command line and maps errors to exit codes (README "Exit codes"); the work is in
+// app/commands.cpp.
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -11,6 +12,7 @@
 int main(int argc, char** argv) {
   densa::engine::map_large_allocations();  // the peak RSS (engine/huge_pages.hpp)
   CLI::App app{"densa: sheared dense suspensions of frictional and active spheres"};
+  app.set_version_flag("--version", std::string("densa ") + DENSA_VERSION);
   app.require_subcommand(1);
   int exit_code = 0;
 
@@ -21,6 +23,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out, "output directory (overrides output.dir)");
   run_cmd->add_option("--threads", run.threads, "OpenMP threads (overrides run.threads)");
   run_cmd->add_flag("--force", run.force, "accept a time step beyond the stability limit");
+  run_cmd->add_flag("--overwrite", run.overwrite,
+                    "replace the run already in the output directory (its outputs are removed)");
 
   densa::app::ResumeArgs resume;
   double resume_strain = -1.0;
@@ -43,6 +47,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

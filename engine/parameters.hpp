@@ -63,6 +63,8 @@ struct OutputParams {
   double vtk_every = 0.0;
   double render_every = 0.0;
   double checkpoint_every = 1.0;
+  double checkpoint_minutes = 10.0;  // wall-clock minutes between checkpoints (0: off)
+  double progress_seconds = 30.0;    // seconds between progress lines off a terminal (0: off)
   bool vtk_lubrication_pairs = false;
 };
 

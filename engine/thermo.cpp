@@ -65,6 +65,7 @@ std::vector<Vec3> nonaffine_velocities(const Simulation& sim) {
 ThermoSample compute_thermo(const Simulation& sim) {
   const Parameters& prm = sim.params();
   ThermoSample s;
+  s.step = sim.step_count();
   s.strain = sim.strain();
   s.time = sim.time();
   const StressParts st = compute_stress(sim);

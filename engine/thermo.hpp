@@ -7,6 +7,7 @@
 //   sliding = fraction of contacts at the Coulomb limit; theta_s (engine/suspension_temperature).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 namespace densa::engine {
 
 struct ThermoSample {
+  std::int64_t step = 0;  // the step count (written before the columns below)
   double strain = 0, time = 0;
   double eta_r = 0, eta_r_contact = 0, eta_r_hydro = 0;
   double sigma_xy = 0, pressure = 0, mu = 0, J = 0, N1 = 0, N2 = 0;

@@ -30,6 +30,15 @@ void VelocityCorrelation::add_sample(const std::vector<Vec3>& position, const st
   ++samples_;
 }
 
+void VelocityCorrelation::add(const VelocityCorrelation& other) {
+  for (std::size_t b = 0; b < sum_.size() && b < other.sum_.size(); ++b) {
+    sum_[b] += other.sum_[b];
+    count_[b] += other.count_[b];
+  }
+  samples_ += other.samples_;
+  msq_ += other.msq_;
+}
+
 double VelocityCorrelation::fit_length(double r_min, double floor) const {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int m = 0;

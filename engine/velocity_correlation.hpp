@@ -20,6 +20,9 @@ class VelocityCorrelation {
   void add_sample(const std::vector<Vec3>& position, const std::vector<Vec3>& v,
                   const LeesEdwardsBox& box);
 
+  // Adds the samples of `other` (the same r_max and bins): c(r) over both sets of samples.
+  void add(const VelocityCorrelation& other);
+
   int bins() const { return static_cast<int>(sum_.size()); }
   double bin_centre(int b) const { return (b + 0.5) * r_max_ / bins(); }
   double value(int b) const { return count_[b] > 0 ? sum_[b] / count_[b] : 0.0; }

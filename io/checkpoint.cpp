@@ -180,7 +180,7 @@ void check_restored_state(const Reader& r, const engine::Parameters& prm,
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path& file, const engine::Simulation& sim,
-                      const RunState& state) {
+                      const RunState& state, const std::filesystem::path& previous) {
   const auto& p = sim.particles();
   const std::filesystem::path tmp = file.string() + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -213,6 +213,23 @@ void write_checkpoint(const std::filesystem::path& file, const engine::Simulatio
     w.put_vector(sim.pairs().first());
     w.put_vector(sim.pairs().second());
     w.put_vector(sim.pairs().history());
+    // Format 2: the c(r) samples of a window that can move, and the earlier timings.
+    w.put<std::uint64_t>(state.correlation_samples.size());
+    for (const CorrelationSample& s : state.correlation_samples) {
+      auto c = s.c;
+      w.put<double>(s.strain);
+      w.put_vector(c.sums());
+      w.put_vector(c.counts());
+      w.put<std::int32_t>(c.sample_count());
+      w.put<double>(c.mean_square_sum());
+    }
+    const TimingTotals& t = state.timings;
+    for (const std::int64_t v : {t.processes, t.steps, t.neighbor_builds}) w.put<std::int64_t>(v);
+    for (const double v :
+         {t.loop_seconds, t.kernels.neighbor, t.kernels.pair, t.kernels.reduce, t.kernels.integrate,
+          t.kernels.output, t.team_waits.after_opening, t.team_waits.after_pairs,
+          t.team_waits.at_end, t.team_waits.team_seconds})
+      w.put<double>(v);
     w.put<std::int64_t>(state.vtk_frames);
     w.put<std::int64_t>(state.render_frames);
     auto corr = state.correlation;
@@ -239,7 +256,17 @@ void write_checkpoint(const std::filesystem::path& file, const engine::Simulatio
   }
   ::fsync(fd);
   ::close(fd);
+  std::error_code ec;
+  if (!previous.empty() && std::filesystem::exists(file, ec))
+    std::filesystem::rename(file, previous);
   std::filesystem::rename(tmp, file);
+  // The renames on disk too: after a power cut the directory names the files that were written.
+  const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : ".";
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
 }
 
 LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
@@ -264,9 +291,9 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   if (endian != kEndianMark)
     throw InputError(
         fmt::format("checkpoint '{}' was written on a machine of other endianness", file.string()));
-  if (version != kCheckpointVersion)
+  if (version != 1 && version != kCheckpointVersion)
     throw InputError(
-        fmt::format("checkpoint '{}' has format version {}, this densa reads version {}",
+        fmt::format("checkpoint '{}' has format version {}, this densa reads versions 1 to {}",
                     file.string(), version, kCheckpointVersion));
   if (file_bytes - kHeaderBytes != size)
     throw InputError(fmt::format("checkpoint '{}' is truncated: {} payload bytes, header says {}",
@@ -329,6 +356,39 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   for (std::size_t k = 0; k < pi.size(); ++k)
     if (pi[k] >= n || pj[k] >= n || !std::isfinite(norm2(xi[k])))
       r.corrupt("pair index or contact history out of range");
+  if (version >= 2) {
+    const auto samples = r.get<std::uint64_t>();
+    if (samples > (std::uint64_t{1} << 24)) r.corrupt("c(r) sample count out of range");
+    for (std::uint64_t k = 0; k < samples; ++k) {
+      CorrelationSample s;
+      s.strain = r.get<double>();
+      auto sample_sums = r.get_vector<double>(1 << 20);
+      auto sample_counts = r.get_vector<double>(1 << 20);
+      if (sample_sums.size() != sample_counts.size() || sample_sums.empty() ||
+          !std::isfinite(s.strain))
+        r.corrupt("c(r) samples");
+      s.c = engine::VelocityCorrelation(1.0, static_cast<int>(sample_sums.size()));
+      s.c.sums() = std::move(sample_sums);
+      s.c.counts() = std::move(sample_counts);
+      s.c.sample_count() = r.get<std::int32_t>();
+      s.c.mean_square_sum() = r.get<double>();
+      out.state.correlation_samples.push_back(std::move(s));
+    }
+    TimingTotals& t = out.state.timings;
+    for (std::int64_t* v : {&t.processes, &t.steps, &t.neighbor_builds}) *v = r.get<std::int64_t>();
+    for (double* v : {&t.loop_seconds, &t.kernels.neighbor, &t.kernels.pair, &t.kernels.reduce,
+                      &t.kernels.integrate, &t.kernels.output, &t.team_waits.after_opening,
+                      &t.team_waits.after_pairs, &t.team_waits.at_end, &t.team_waits.team_seconds})
+      *v = r.get<double>();
+    constexpr std::int64_t kMax = std::int64_t{1} << 62;
+    for (const std::int64_t v : {t.processes, t.steps, t.neighbor_builds})
+      if (v < 0 || v > kMax) r.corrupt("timings out of range");
+    for (const double v :
+         {t.loop_seconds, t.kernels.neighbor, t.kernels.pair, t.kernels.reduce, t.kernels.integrate,
+          t.kernels.output, t.team_waits.after_opening, t.team_waits.after_pairs,
+          t.team_waits.at_end, t.team_waits.team_seconds})
+      if (!(v >= 0.0 && std::isfinite(v))) r.corrupt("timings out of range");
+  }
   out.state.vtk_frames = r.get<std::int64_t>();
   out.state.render_frames = r.get<std::int64_t>();
   const double r_max = r.get<double>();
@@ -341,6 +401,18 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   out.state.correlation.counts() = std::move(counts);
   out.state.correlation.sample_count() = r.get<std::int32_t>();
   out.state.correlation.mean_square_sum() = r.get<double>();
+  for (CorrelationSample& s : out.state.correlation_samples) {
+    if (s.c.bins() != out.state.correlation.bins() || s.c.sample_count() != 1)
+      r.corrupt("c(r) samples do not match the c(r) bins");
+    auto sample_sums = std::move(s.c.sums());
+    auto sample_counts = std::move(s.c.counts());
+    const double msq = s.c.mean_square_sum();
+    s.c = engine::VelocityCorrelation(r_max, static_cast<int>(sample_sums.size()));
+    s.c.sums() = std::move(sample_sums);
+    s.c.counts() = std::move(sample_counts);
+    s.c.sample_count() = 1;
+    s.c.mean_square_sum() = msq;
+  }
   if (!r.done()) r.corrupt("trailing bytes");
   if (!(length > 0.0) || !(dt > 0.0) || step < 0) r.corrupt("clock or box out of range");
   // Counters the run goes on incrementing: one near the int64 limit would overflow (the
@@ -374,6 +446,44 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   out.sim->set_clock(time, step);
   out.sim->set_build_time(build_time);
   return out;
+}
+
+}  // namespace densa::io
+
+namespace densa::io {
+
+std::filesystem::path checkpoint_file(const std::filesystem::path& dir) {
+  return dir / "checkpoint.bin";
+}
+std::filesystem::path previous_checkpoint_file(const std::filesystem::path& dir) {
+  return dir / "checkpoint.prev.bin";
+}
+
+LoadedCheckpoint read_run_checkpoint(const std::filesystem::path& dir, std::ostream& warn,
+                                     bool& from_previous) {
+  const std::filesystem::path newest = checkpoint_file(dir),
+                              previous = previous_checkpoint_file(dir);
+  from_previous = false;
+  std::error_code ec;
+  std::string newest_error;
+  try {
+    return read_checkpoint(newest);
+  } catch (const InputError& e) {
+    if (!std::filesystem::exists(previous, ec)) throw;
+    newest_error = e.what();
+  }
+  try {
+    LoadedCheckpoint ck = read_checkpoint(previous);
+    warn << fmt::format(
+        "densa: warning: {}; resuming from the checkpoint before it, '{}' (step {}, strain "
+        "{:.6g})\n",
+        newest_error, previous.string(), ck.sim->step_count(), ck.sim->strain());
+    warn.flush();
+    from_previous = true;
+    return ck;
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}; and the checkpoint before it: {}", newest_error, e.what()));
+  }
 }
 
 }  // namespace densa::io

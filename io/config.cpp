@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <toml++/toml.h>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -88,6 +89,10 @@ const std::vector<Key>& keys() {
        [](Parameters& p) -> void* { return &p.output.render_every; }},
       {"output", "checkpoint_every", Kind::real,
        [](Parameters& p) -> void* { return &p.output.checkpoint_every; }},
+      {"output", "checkpoint_minutes", Kind::real,
+       [](Parameters& p) -> void* { return &p.output.checkpoint_minutes; }},
+      {"output", "progress_seconds", Kind::real,
+       [](Parameters& p) -> void* { return &p.output.progress_seconds; }},
       {"output", "vtk_lubrication_pairs", Kind::boolean,
        [](Parameters& p) -> void* { return &p.output.vtk_lubrication_pairs; }},
       {"analysis", "steady_start", Kind::real,
@@ -304,6 +309,11 @@ Parameters parse_config(const std::string& text, const std::string& origin,
 
 Parameters load_config(const std::string& path, const std::vector<std::string>& overrides) {
   if (path.empty()) return parse_config("", "(defaults)", overrides);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(fmt::format(
+        "config file '{}' is a directory (a run directory is continued with `densa resume {}`)",
+        path, path));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("cannot read config file '{}'", path));
   std::stringstream ss;

@@ -36,6 +36,24 @@ nlohmann::json thread_phases_json(const std::vector<engine::ThreadPhases>& now,
   return threads;
 }
 
+TimingTotals RunTimings::totals() const {
+  TimingTotals all = earlier;
+  all.processes += 1;
+  all.steps += steps;
+  all.neighbor_builds += neighbor_builds;
+  all.loop_seconds += loop_seconds;
+  all.kernels.neighbor += kernels.neighbor;
+  all.kernels.pair += kernels.pair;
+  all.kernels.reduce += kernels.reduce;
+  all.kernels.integrate += kernels.integrate;
+  all.kernels.output += kernels.output;
+  all.team_waits.after_opening += team_waits.after_opening;
+  all.team_waits.after_pairs += team_waits.after_pairs;
+  all.team_waits.at_end += team_waits.at_end;
+  all.team_waits.team_seconds += team_waits.team_seconds;
+  return all;
+}
+
 SteadyWindow steady_window(const engine::Parameters& p,
                            const std::vector<engine::ThermoSample>& rows) {
   SteadyWindow w;
@@ -74,19 +92,23 @@ nlohmann::json make_summary(const engine::Parameters& p,
   j["velocity_correlation"] = {{"samples", corr.samples()},
                                {"xi", corr.fit_length(2.0 * a_s)},
                                {"file", "velocity_correlation.csv"}};
-  const auto& k = t.kernels;
+  const TimingTotals all = t.totals();
+  const auto& k = all.kernels;
+  const double seconds = all.loop_seconds;
   j["timings"] = {
-      {"steps", t.steps},
-      {"loop_seconds", t.loop_seconds},
-      {"particle_steps_per_second", t.particle_steps_per_second()},
-      {"steps_per_second",
-       t.loop_seconds > 0 ? static_cast<double>(t.steps) / t.loop_seconds : 0.0},
+      {"processes", all.processes},
+      {"steps", all.steps},
+      {"loop_seconds", seconds},
+      {"particle_steps_per_second",
+       seconds > 0 ? static_cast<double>(all.steps) * static_cast<double>(t.particles) / seconds
+                   : 0.0},
+      {"steps_per_second", seconds > 0 ? static_cast<double>(all.steps) / seconds : 0.0},
       {"threads", t.threads},
-      {"neighbor_builds", t.neighbor_builds},
+      {"neighbor_builds", all.neighbor_builds},
       {"load_imbalance", t.load_imbalance},
       {"pair_shares", t.pair_shares},
       {"pair_rebalances", t.pair_rebalances},
-      {"team_waits", team_waits_json(t.team_waits)},
+      {"team_waits", team_waits_json(all.team_waits)},
       {"thread_phases", t.thread_phases},
       {"prefetch",
        {{"mode", t.prefetch}, {"partners", t.prefetch_partners}, {"records", t.prefetch_records}}},
@@ -96,7 +118,7 @@ nlohmann::json make_summary(const engine::Parameters& p,
         {"reduce", k.reduce},
         {"integrate", k.integrate},
         {"output", k.output},
-        {"other", std::max(0.0, t.loop_seconds - k.total())}}}};
+        {"other", std::max(0.0, seconds - k.total())}}}};
   return j;
 }
 

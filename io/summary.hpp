@@ -27,6 +27,17 @@ nlohmann::json team_waits_json(const engine::TeamWaits& waits);
 nlohmann::json thread_phases_json(const std::vector<engine::ThreadPhases>& now,
                                   const std::vector<engine::ThreadPhases>& before, int team);
 
+// What the earlier processes that stepped a run (the run and its resumes before this one) spent,
+// summed; carried by the checkpoint (io/checkpoint.hpp).
+struct TimingTotals {
+  std::int64_t processes = 0;
+  std::int64_t steps = 0;
+  std::int64_t neighbor_builds = 0;
+  double loop_seconds = 0.0;
+  engine::KernelTimers kernels;
+  engine::TeamWaits team_waits;
+};
+
 struct RunTimings {
   std::int64_t steps = 0;  // steps taken by this process
   double loop_seconds = 0.0;
@@ -41,6 +52,9 @@ struct RunTimings {
   std::string prefetch = "auto";  // run.prefetch, and what it did at the last step:
   bool prefetch_partners = false, prefetch_records = false;
   engine::KernelTimers kernels;
+  TimingTotals earlier;  // the processes before this one (a resumed run)
+  // The whole run's: this process's and the earlier ones' added.
+  TimingTotals totals() const;
   double particle_steps_per_second() const {
     return loop_seconds > 0
                ? static_cast<double>(steps) * static_cast<double>(particles) / loop_seconds
@@ -57,6 +71,9 @@ struct SteadyWindow {
 SteadyWindow steady_window(const engine::Parameters& p,
                            const std::vector<engine::ThermoSample>& rows);
 
+// summary.json's timings are the whole run's (TimingTotals over every process, with
+// `processes` their number); the thread count, the load imbalance, the pair shares, the
+// rebalances, the thread phases and the prefetch are those of the last process.
 nlohmann::json make_summary(const engine::Parameters& p,
                             const std::vector<engine::ThermoSample>& rows,
                             const engine::VelocityCorrelation& corr, const RunTimings& timings,

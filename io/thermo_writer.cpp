@@ -10,9 +10,8 @@ namespace densa::io {
 
 namespace {
 std::string header() {
-  std::string h;
-  const auto& cols = engine::thermo_columns();
-  for (std::size_t k = 0; k < cols.size(); ++k) h += (k ? "," : "") + cols[k];
+  std::string h = "step";
+  for (const auto& c : engine::thermo_columns()) h += "," + c;
   return h + "\n";
 }
 
@@ -21,6 +20,10 @@ engine::ThermoSample parse_row(const std::string& line) {
   engine::ThermoSample s;
   std::stringstream ss(line);
   std::string cell;
+  if (!std::getline(ss, cell, ',')) throw std::runtime_error("bad thermo row");
+  std::size_t used = 0;
+  s.step = std::stoll(cell, &used);
+  if (used != cell.size()) throw std::runtime_error("bad thermo row");
   std::vector<double> values;
   while (std::getline(ss, cell, ',')) values.push_back(std::stod(cell));
   const auto& cols = engine::thermo_columns();
@@ -62,7 +65,7 @@ std::vector<engine::ThermoSample> read_thermo(const std::filesystem::path& file)
   return rows;
 }
 
-ThermoWriter ThermoWriter::resume(const std::filesystem::path& file, double strain) {
+ThermoWriter ThermoWriter::resume(const std::filesystem::path& file, std::int64_t step) {
   std::vector<engine::ThermoSample> rows;
   if (std::filesystem::exists(file)) rows = read_thermo(file);
   // Rewrite the kept rows atomically, then append.
@@ -70,7 +73,7 @@ ThermoWriter ThermoWriter::resume(const std::filesystem::path& file, double stra
   {
     ThermoWriter w = create(tmp);
     for (const auto& r : rows)
-      if (r.strain <= strain + 1e-9) w.write(r);
+      if (r.step <= step) w.write(r);
   }
   std::filesystem::rename(tmp, file);
   return ThermoWriter(file, std::ios::out | std::ios::app);
@@ -78,9 +81,9 @@ ThermoWriter ThermoWriter::resume(const std::filesystem::path& file, double stra
 
 void ThermoWriter::write(const engine::ThermoSample& s) {
   const auto& cols = engine::thermo_columns();
-  std::string line;
+  std::string line = fmt::format("{}", s.step);
   for (std::size_t k = 0; k < cols.size(); ++k)
-    line += fmt::format("{}{:.10g}", k ? "," : "", engine::thermo_value(s, k));
+    line += fmt::format(",{:.10g}", engine::thermo_value(s, k));
   out_ << line << '\n';
   out_.flush();
 }

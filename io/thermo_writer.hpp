@@ -1,5 +1,6 @@
-// thermo.csv: one header row, one row per thermo sample (pandas-readable). On resume the file
-// is truncated after the last row at or before the checkpoint strain, then appended.
+// thermo.csv: one header row, one row per thermo sample (pandas-readable): the step count, then
+// the columns of engine::thermo_columns(). On resume the file is truncated after the last row
+// at or before the checkpoint's step, then appended.
 #pragma once
 
 #include <filesystem>
@@ -13,8 +14,8 @@ class ThermoWriter {
  public:
   // Creates the file with its header (fresh run).
   static ThermoWriter create(const std::filesystem::path& file);
-  // Keeps rows with strain <= `strain` (+ tolerance), drops the rest, appends from there.
-  static ThermoWriter resume(const std::filesystem::path& file, double strain);
+  // Keeps the rows of steps <= `step`, drops the rest, appends from there.
+  static ThermoWriter resume(const std::filesystem::path& file, std::int64_t step);
 
   void write(const engine::ThermoSample& s);
 

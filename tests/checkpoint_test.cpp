@@ -115,7 +115,7 @@ TEST(Checkpoint, DamagedOrForeignFilesAreRefused) {
   engine::Simulation sim(p);
   const auto dir = scratch("damaged");
   const auto good = dir / "checkpoint.bin";
-  io::write_checkpoint(good, sim, io::RunState{0, 0, engine::VelocityCorrelation(5.0, 4)});
+  io::write_checkpoint(good, sim, io::RunState{0, 0, engine::VelocityCorrelation(5.0, 4), {}, {}});
   std::string bytes;
   {
     std::ifstream in(good, std::ios::binary);
@@ -155,7 +155,7 @@ TEST(Checkpoint, KillDuringWriteLeavesALoadableCheckpoint) {
   engine::Simulation sim(p);
   const auto dir = scratch("kill");
   const auto file = dir / "checkpoint.bin";
-  io::RunState state{0, 0, engine::VelocityCorrelation(5.0, 4)};
+  io::RunState state{0, 0, engine::VelocityCorrelation(5.0, 4), {}, {}};
   io::write_checkpoint(file, sim, state);
   for (int attempt = 0; attempt < 5; ++attempt) {
     const pid_t child = fork();

@@ -378,7 +378,7 @@ void register_bench_command(CLI::App& app, int& exit_code) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--per-cpu", args->per_cpu,
                 "run each 1-thread entry once on every CPU the process may use, pinned to it; "
-                "the summary gives each multi-thread entry's ratio to their sum");
+                "the summary gives each multi-thread entry's ratio to the mean of those");
   cmd->add_flag("--per-thread", args->per_thread,
                 "under each entry of several threads, a line per thread: its microseconds per "
                 "step in the drift, the pair pass and the particle pass, and its waits");

@@ -192,10 +192,11 @@ int run_loop(RunContext& ctx) {
 
   std::int64_t checkpoint_step = ctx.resumed ? sim.step_count() : -1;  // of the newest on disk
   double checkpoint_wall = t_start;
-  auto checkpoint = [&]() {
+  // The checkpoint carries the timings up to `t` (by default, now).
+  auto checkpoint = [&](const io::RunTimings* t = nullptr) {
     ctx.state.vtk_frames = vtk.frames_written();
     const io::TimingTotals earlier = ctx.state.timings;
-    ctx.state.timings = timings_now().totals();
+    ctx.state.timings = t ? t->totals() : timings_now().totals();
     io::write_checkpoint(ckpt, sim, ctx.state,
                          ctx.newest_checkpoint_unreadable ? fs::path{} : ckpt_prev);
     ctx.state.timings = earlier;
@@ -236,7 +237,7 @@ int run_loop(RunContext& ctx) {
         ++ctx.state.render_frames;
       }
     }
-    if (!first && (due(k_ckpt) || final_step)) checkpoint();
+    if (!first && due(k_ckpt) && !final_step) checkpoint();  // the last one after the loop
     sim.timers().output += omp_get_wtime() - t0;
   };
 
@@ -299,7 +300,8 @@ int run_loop(RunContext& ctx) {
                                             end >= total_steps));
       batch = next_batch(end - now, omp_get_wtime() - b0);
       if (observed) observe(false);
-      if (p.output.checkpoint_minutes > 0.0 && checkpoint_step != sim.step_count() &&
+      if (p.output.checkpoint_minutes > 0.0 && sim.step_count() < total_steps &&
+          checkpoint_step != sim.step_count() &&
           omp_get_wtime() - checkpoint_wall >= 60.0 * p.output.checkpoint_minutes) {
         const double t0 = omp_get_wtime();
         checkpoint();
@@ -308,13 +310,8 @@ int run_loop(RunContext& ctx) {
       show_progress();
     }
     if (signal != 0) {
-      if (checkpoint_step != sim.step_count()) checkpoint();
       status = "interrupted";
       code = 4;
-      log.err() << fmt::format(
-          "densa: interrupted by {} at step {} (strain {:.6g}); checkpoint written, `densa resume "
-          "{}` continues the run\n",
-          signal_name(signal), sim.step_count(), sim.strain(), ctx.dir.string());
     }
   } catch (const PhysicsError& e) {
     status = std::string("failed: ") + e.what();
@@ -329,7 +326,15 @@ int run_loop(RunContext& ctx) {
     }
   }
 
+  // The loop's timings end here: the last checkpoint carries them as the summary gives them, so
+  // a resume adds to exactly these.
   const io::RunTimings t = timings_now();
+  if (code != 3) checkpoint(&t);
+  if (code == 4)
+    log.err() << fmt::format(
+        "densa: interrupted by {} at step {} (strain {:.6g}); checkpoint written, `densa resume "
+        "{}` continues the run\n",
+        signal_name(signal), sim.step_count(), sim.strain(), ctx.dir.string());
   const nlohmann::json summary = io::make_summary(p, rows, ctx.state.correlation, t, status);
   io::write_text_file(ctx.dir / "summary.json", summary.dump(2) + "\n");
   if (ctx.state.correlation.samples() > 0)

@@ -37,7 +37,8 @@ echo "== 4. kernels"
 "$micro" --benchmark_min_time=0.5 --benchmark_out="$out/microbench.json" --benchmark_out_format=json
 echo "== 5. pinned rounds in one process: 1 thread on each CPU, 2 threads on both, N = 1e3 to 1e6"
 for n in 1000 10000 100000 1000000; do
-  "$densa" run "$here/bench/full_model.toml" --set system.n=$n --out "$out/state_n$n" >/dev/null
+  "$densa" run "$here/bench/full_model.toml" --set system.n=$n --out "$out/state_n$n" --overwrite \
+    >/dev/null
 done
 # Six rounds through the four states; in each, every state runs 1.5e7 particle-steps with
 # 1 thread pinned to each CPU, then with 2 threads (a VM's phases last minutes: shorter entries

@@ -29,7 +29,7 @@ mkdir -p "$out"
 echo "soak: $densa run $here/soak.toml --out $out --threads $threads ${SOAK_ARGS:-}"
 # shellcheck disable=SC2086
 "$densa" run "$here/soak.toml" --out "$out" --threads "$threads" ${SOAK_ARGS:-} \
-  >"$out/log.txt" 2>&1 &
+  >"$out/console.txt" 2>&1 &  # densa keeps its own copy in $out/log.txt
 pid=$!
 start=$(date +%s)
 echo "elapsed_s,rss_kb" >"$out/rss.csv"

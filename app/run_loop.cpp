@@ -212,8 +212,7 @@ int run_loop(RunContext& ctx) {
     if (first || due(k_thermo) || final_step) {
       if (!(ctx.resumed && first)) {
         const auto s = engine::compute_thermo(sim);
-        thermo.write(s);
-        rows.push_back(s);
+        rows.push_back(thermo.write(s));
         print_thermo(out, s);
       }
     }

@@ -466,6 +466,11 @@ LoadedCheckpoint read_run_checkpoint(const std::filesystem::path& dir, std::ostr
   from_previous = false;
   std::error_code ec;
   std::string newest_error;
+  if (!std::filesystem::exists(newest, ec) && !std::filesystem::exists(previous, ec))
+    throw InputError(
+        fmt::format("cannot resume '{}': it holds no checkpoint ('{}'); `densa run CONFIG --out {} "
+                    "--overwrite` starts the run again",
+                    dir.string(), newest.string(), dir.string()));
   try {
     return read_checkpoint(newest);
   } catch (const InputError& e) {

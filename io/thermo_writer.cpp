@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <sstream>
 
 #include "engine/errors.hpp"
@@ -25,7 +26,13 @@ engine::ThermoSample parse_row(const std::string& line) {
   s.step = std::stoll(cell, &used);
   if (used != cell.size()) throw std::runtime_error("bad thermo row");
   std::vector<double> values;
-  while (std::getline(ss, cell, ',')) values.push_back(std::stod(cell));
+  while (std::getline(ss, cell, ',')) {
+    // strtod, not stod: a subnormal value (ERANGE) is a value, not an error.
+    char* end = nullptr;
+    values.push_back(std::strtod(cell.c_str(), &end));
+    if (cell.empty() || end != cell.c_str() + cell.size())
+      throw std::runtime_error("bad thermo row");
+  }
   const auto& cols = engine::thermo_columns();
   if (values.size() != cols.size()) throw std::runtime_error("bad thermo row");
   for (std::size_t k = 0; k < values.size(); ++k) engine::thermo_field(s, k) = values[k];
@@ -79,13 +86,14 @@ ThermoWriter ThermoWriter::resume(const std::filesystem::path& file, std::int64_
   return ThermoWriter(file, std::ios::out | std::ios::app);
 }
 
-void ThermoWriter::write(const engine::ThermoSample& s) {
+engine::ThermoSample ThermoWriter::write(const engine::ThermoSample& s) {
   const auto& cols = engine::thermo_columns();
   std::string line = fmt::format("{}", s.step);
   for (std::size_t k = 0; k < cols.size(); ++k)
     line += fmt::format(",{:.10g}", engine::thermo_value(s, k));
   out_ << line << '\n';
   out_.flush();
+  return parse_row(line);
 }
 
 }  // namespace densa::io

@@ -17,7 +17,10 @@ class ThermoWriter {
   // Keeps the rows of steps <= `step`, drops the rest, appends from there.
   static ThermoWriter resume(const std::filesystem::path& file, std::int64_t step);
 
-  void write(const engine::ThermoSample& s);
+  // Appends the row of `s`; returns the sample as the file holds it (each value rounded to the
+  // 10 significant digits written), so that statistics of the rows kept in memory are those of
+  // the file, before and after a resume alike.
+  engine::ThermoSample write(const engine::ThermoSample& s);
 
  private:
   explicit ThermoWriter(const std::filesystem::path& file, std::ios::openmode mode);

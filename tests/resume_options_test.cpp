@@ -101,6 +101,19 @@ TEST(ResumeOptions, ALongerRunByResumeHasTheConfigAndTheCorrelationOfAStraightRu
   EXPECT_EQ(b.at("xi"), a.at("xi"));
   EXPECT_EQ(read_file(split / "velocity_correlation.csv"),
             read_file(straight / "velocity_correlation.csv"));
+  // And the steady-state statistics, bit for bit.
+  EXPECT_EQ(summary(split).at("steady"), summary(straight).at("steady"));
+}
+
+TEST(ResumeOptions, ADirectoryWithoutACheckpointIsRefusedSayingHowToStartAgain) {
+  testing_support::ScratchDir scratch("densa_resume_options_");
+  std::ofstream(scratch.path / "thermo.csv") << "step,strain\n";  // a run killed at once
+  const auto r = run_densa("resume " + scratch.path.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("holds no checkpoint"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--overwrite"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(scratch.path / "densa.lock"));
+  EXPECT_FALSE(fs::exists(scratch.path / "log.txt"));
 }
 
 }  // namespace

@@ -24,9 +24,8 @@ void print_steady_state(std::ostream& log, const nlohmann::json& summary) {
         summary.at("config").at("shear").at("rate").get<double>() > 0.0 ? "strain" : "time",
         window[0].get<double>(), window[1].get<double>(),
         st["eta_r"]["samples"].get<std::int64_t>() + st["eta_r"]["undefined"].get<std::int64_t>());
-    for (const char* q :
-         {"eta_r", "eta_r_contact", "eta_r_hydro", "pressure", "mu", "J", "z", "n_fc",
-          "z_nonsliding", "theta_s"}) {
+    for (const char* q : {"eta_r", "eta_r_contact", "eta_r_hydro", "pressure", "mu", "J", "z",
+                          "n_fc", "z_nonsliding", "theta_s"}) {
       const auto& e = st[q];
       std::string value = "n/a", note;
       if (!e["mean"].is_null()) {

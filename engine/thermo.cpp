@@ -68,6 +68,7 @@ ThermoSample compute_thermo(const Simulation& sim) {
   constexpr double undefined = std::numeric_limits<double>::quiet_NaN();
   const Parameters& prm = sim.params();
   ThermoSample s;
+  s.step = sim.step_count();
   s.strain = sim.strain();
   s.time = sim.time();
   const StressParts st = compute_stress(sim);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <sstream>
 
 #include "engine/errors.hpp"
@@ -11,9 +12,8 @@ namespace densa::io {
 
 namespace {
 std::string header() {
-  std::string h;
-  const auto& cols = engine::thermo_columns();
-  for (std::size_t k = 0; k < cols.size(); ++k) h += (k ? "," : "") + cols[k];
+  std::string h = "step";
+  for (const auto& c : engine::thermo_columns()) h += "," + c;
   return h + "\n";
 }
 
@@ -22,8 +22,18 @@ engine::ThermoSample parse_row(const std::string& line) {
   engine::ThermoSample s;
   std::stringstream ss(line);
   std::string cell;
+  if (!std::getline(ss, cell, ',')) throw std::runtime_error("bad thermo row");
+  std::size_t used = 0;
+  s.step = std::stoll(cell, &used);
+  if (used != cell.size()) throw std::runtime_error("bad thermo row");
   std::vector<double> values;
-  while (std::getline(ss, cell, ',')) values.push_back(std::stod(cell));
+  while (std::getline(ss, cell, ',')) {
+    // strtod, not stod: a subnormal value (ERANGE) is a value, not an error.
+    char* end = nullptr;
+    values.push_back(std::strtod(cell.c_str(), &end));
+    if (cell.empty() || end != cell.c_str() + cell.size())
+      throw std::runtime_error("bad thermo row");
+  }
   const auto& cols = engine::thermo_columns();
   if (values.size() != cols.size()) throw std::runtime_error("bad thermo row");
   for (std::size_t k = 0; k < values.size(); ++k) engine::thermo_field(s, k) = values[k];
@@ -63,7 +73,7 @@ std::vector<engine::ThermoSample> read_thermo(const std::filesystem::path& file)
   return rows;
 }
 
-ThermoWriter ThermoWriter::resume(const std::filesystem::path& file, double strain) {
+ThermoWriter ThermoWriter::resume(const std::filesystem::path& file, std::int64_t step) {
   std::vector<engine::ThermoSample> rows;
   if (std::filesystem::exists(file)) rows = read_thermo(file);
   // Rewrite the kept rows atomically, then append.
@@ -71,21 +81,20 @@ ThermoWriter ThermoWriter::resume(const std::filesystem::path& file, double stra
   {
     ThermoWriter w = create(tmp);
     for (const auto& r : rows)
-      if (r.strain <= strain + 1e-9) w.write(r);
+      if (r.step <= step) w.write(r);
   }
   std::filesystem::rename(tmp, file);
   return ThermoWriter(file, std::ios::out | std::ios::app);
 }
 
-void ThermoWriter::write(const engine::ThermoSample& s) {
+engine::ThermoSample ThermoWriter::write(const engine::ThermoSample& s) {
   const auto& cols = engine::thermo_columns();
-  std::string line;
-  for (std::size_t k = 0; k < cols.size(); ++k) {
-    if (k) line += ',';
-    line += csv_number(engine::thermo_value(s, k), 10);
-  }
+  std::string line = fmt::format("{}", s.step);
+  for (std::size_t k = 0; k < cols.size(); ++k)
+    line += ',' + csv_number(engine::thermo_value(s, k), 10);
   out_ << line << '\n';
   out_.flush();
+  return parse_row(line);
 }
 
 }  // namespace densa::io

@@ -1,6 +1,6 @@
 // thermo.csv: one header row, one row per thermo sample (pandas-readable; an undefined value is
-// NaN). On resume the file is truncated after the last row at or before the checkpoint strain,
-// then appended.
+// NaN): the step count, then the columns of engine::thermo_columns(). On resume the file is
+// truncated after the last row at or before the checkpoint's step, then appended.
 #pragma once
 
 #include <filesystem>
@@ -14,10 +14,13 @@ class ThermoWriter {
  public:
   // Creates the file with its header (fresh run).
   static ThermoWriter create(const std::filesystem::path& file);
-  // Keeps rows with strain <= `strain` (+ tolerance), drops the rest, appends from there.
-  static ThermoWriter resume(const std::filesystem::path& file, double strain);
+  // Keeps the rows of steps <= `step`, drops the rest, appends from there.
+  static ThermoWriter resume(const std::filesystem::path& file, std::int64_t step);
 
-  void write(const engine::ThermoSample& s);
+  // Appends the row of `s`; returns the sample as the file holds it (each value rounded to the
+  // 10 significant digits written), so that statistics of the rows kept in memory are those of
+  // the file, before and after a resume alike.
+  engine::ThermoSample write(const engine::ThermoSample& s);
 
  private:
   explicit ThermoWriter(const std::filesystem::path& file, std::ios::openmode mode);

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package densa needs to build, test, benchmark and fuzz (run as root).
+# Installs every Debian 12 package densa needs to build, test, benchmark and fuzz (run as root),
+# and ParaView into build/paraview (.ci/install-paraview.sh).
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 packages=(
@@ -17,3 +18,6 @@ if ((${#missing[@]})); then
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+# ParaView 5.11 for the ParaView tests (tests/paraview/), unpacked into build/paraview beside the
+# system VTK (it cannot be installed together with libvtk9-dev).
+bash "$(dirname "$0")/install-paraview.sh"

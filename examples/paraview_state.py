@@ -10,7 +10,8 @@ under specified directory" if the run directory has moved). The script can also 
 the GUI (View > Python Shell > Run Script); it then uses the current directory, or the
 directory in the DENSA_RUN_DIR environment variable.
 
-Written against the paraview.simple API of ParaView 5.10 / 5.11. See docs/paraview.md.
+Written against the paraview.simple API of ParaView 5.11 (Debian 12's), which the test
+tests/paraview/state_script_test.py runs. See docs/paraview.md.
 """
 
 import argparse
@@ -19,11 +20,27 @@ import sys
 
 from paraview.simple import (ColorBy, ExtractSurface, GetActiveViewOrCreate,
                              GetAnimationScene, GetColorTransferFunction,
-                             GetOpacityTransferFunction, Glyph, Interact, PVDReader, Render,
-                             SaveScreenshot, SaveState, Show, Tube)
+                             GetOpacityTransferFunction, GetScalarBar, Glyph, Interact,
+                             PVDReader, Render, SaveScreenshot, SaveState, Show, Threshold,
+                             Tube)
 
-# Colour range of the contact force magnitude, in simulation force units.
+# Colour range of the contact force magnitude, in simulation force units: densa render's
+# default scale (its --cap).
 FORCE_RANGE = (0.0, 0.5)
+
+# The colours of `densa render`'s force scale (render/colormap.cpp): matplotlib's inferno
+# reversed, its palest end trimmed, from pale yellow at |F_c| = 0 to near-black at the top of
+# the range, linear in RGB between these equally spaced points. ParaView's own "Inferno" preset
+# runs the other way (black for weak forces) and to a paler yellow.
+FORCE_COLOURS = ["#f7d13d", "#fb9b06", "#ed6925", "#cf4446", "#a52c60", "#781c6d",
+                 "#4a0c6b", "#1b0c41", "#000004"]
+
+# Text (colour bar labels, title) and box edges: dark on the white background. ParaView's
+# default text colour is white, which on a white background hides the colour bar's labels.
+FOREGROUND = [0.1, 0.1, 0.1]
+
+# Pixels of --screenshot, densa render's default size.
+SCREENSHOT_SIZE = [1600, 1200]
 
 
 def parse_arguments():
@@ -79,6 +96,17 @@ def smallest_radius(particles):
 
 
 def show_contacts(contacts, view, radius):
+    # Touching pairs only, as densa render draws them: a run with
+    # output.vtk_lubrication_pairs = true also writes the lubrication-only pairs.
+    contacts.UpdatePipeline()
+    if "lubrication_only" in contacts.CellData.keys():
+        touching = Threshold(registrationName="touching pairs", Input=contacts)
+        touching.Scalars = ["CELLS", "lubrication_only"]
+        # After Scalars, which resets the range to the array's.
+        touching.ThresholdMethod = "Between"
+        touching.LowerThreshold = 0.0
+        touching.UpperThreshold = 0.0
+        contacts = touching
     # Tube takes polygonal data only; Extract Surface turns the .vtu's line cells (and their
     # cell data) into polydata lines.
     lines = ExtractSurface(registrationName="contact lines", Input=contacts)
@@ -90,12 +118,31 @@ def show_contacts(contacts, view, radius):
     display = Show(tube, view)
     ColorBy(display, ("CELLS", "force_magnitude"))
     lut = GetColorTransferFunction("force_magnitude")
-    lut.ApplyPreset("Inferno (matplotlib)", True)
     lut.AutomaticRescaleRangeMode = "Never"  # same colours at every time step
-    lut.RescaleTransferFunction(*FORCE_RANGE)
+    lut.ColorSpace = "RGB"
+    lut.RGBPoints = force_colour_points(*FORCE_RANGE)
     GetOpacityTransferFunction("force_magnitude").RescaleTransferFunction(*FORCE_RANGE)
     display.SetScalarBarVisibility(view, True)
+    bar = GetScalarBar(lut, view)
+    bar.Title = "contact force"
+    bar.ComponentTitle = ""
+    bar.TitleColor = FOREGROUND
+    bar.LabelColor = FOREGROUND
+    bar.DrawTickLabels = 1
+    bar.DrawTickMarks = 1
+    bar.AddRangeLabels = 1
+    bar.RangeLabelFormat = "%.1f"
     return tube, display
+
+
+def force_colour_points(low, high):
+    """ParaView's RGBPoints (x, r, g, b, ...) for FORCE_COLOURS spread over [low, high]."""
+    points = []
+    last = len(FORCE_COLOURS) - 1
+    for k, colour in enumerate(FORCE_COLOURS):
+        rgb = [int(colour[c:c + 2], 16) / 255.0 for c in (1, 3, 5)]
+        points += [low + (high - low) * k / last] + rgb
+    return points
 
 
 def show_box(box, view):
@@ -103,9 +150,11 @@ def show_box(box, view):
     the parallelepiped, not the cell, so use the wireframe of the hexahedron."""
     display = Show(box, view)
     display.SetRepresentationType("Wireframe")
-    ColorBy(display, None)
-    display.AmbientColor = [0.2, 0.2, 0.2]
-    display.DiffuseColor = [0.2, 0.2, 0.2]
+    # Solid colour: no array ("ColorBy(display, None)" raises "invalid association string
+    # 'NONE'" in ParaView 5.11).
+    display.ColorArrayName = ["POINTS", ""]
+    display.AmbientColor = FOREGROUND
+    display.DiffuseColor = FOREGROUND
     display.LineWidth = 2.0
     return display
 
@@ -127,6 +176,7 @@ def main():
     except AttributeError:
         pass
     view.OrientationAxesVisibility = 1
+    view.OrientationAxesLabelColor = FOREGROUND
 
     radius = 1.0
     if particles is not None:
@@ -141,9 +191,15 @@ def main():
     scene = GetAnimationScene()
     scene.UpdateAnimationUsingDataTimeSteps()
     scene.GoToLast()
-    view.ResetCamera()
-    view.CameraPosition = [c + d for c, d in zip(view.CameraFocalPoint, [0.0, 0.0, 1.0])]
-    view.CameraViewUp = [0.0, 1.0, 0.0]  # x the flow, y the gradient, looking along -z
+    # x the flow, y the gradient, looking along -z in parallel projection, as densa render's xy
+    # view and the paper's figures. The direction is set outright: the camera properties read
+    # back after a ResetCamera are not the camera's until the next render.
+    view.CameraFocalPoint = [0.0, 0.0, 0.0]
+    view.CameraPosition = [0.0, 0.0, 1.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    view.CameraParallelProjection = 1
+    if args.screenshot:
+        view.ViewSize = SCREENSHOT_SIZE  # text at its own size, not scaled up with the picture
     view.ResetCamera()
     Render(view)
 
@@ -152,7 +208,7 @@ def main():
         SaveState(state)
         print("state written to " + state)
     if args.screenshot:
-        SaveScreenshot(args.screenshot, view, ImageResolution=[1600, 1200])
+        SaveScreenshot(args.screenshot, view, ImageResolution=SCREENSHOT_SIZE)
         print("screenshot written to " + args.screenshot)
     if args.interact:
         Interact(view)

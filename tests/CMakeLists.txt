@@ -23,3 +23,6 @@ if(DENSA_TASKSET)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/compare_builds_test.sh
                    ${PROJECT_SOURCE_DIR}/bench/compare_builds.sh $<TARGET_FILE:densa>)
 endif()
+
+# ParaView reads the run's .pvd series; examples/paraview_state.py works (tests/paraview/).
+add_subdirectory(paraview)

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/thread_count.hpp"
 #include "engine/errors.hpp"
 #include "engine/pair_forces.hpp"
 #include "engine/simulation.hpp"
@@ -261,6 +262,12 @@ void print_round_summary(const std::vector<std::string>& cases,
 }
 
 int run_bench(const BenchArgs& args) {
+  for (int t : args.threads) check_thread_count(t, 1, "--threads");  // before any packing
+  if (!args.threads.empty()) {
+    const std::string w = oversubscription_warning(
+        *std::max_element(args.threads.begin(), args.threads.end()), available_cpus());
+    if (!w.empty()) std::cerr << "densa bench: " << w << "\n";
+  }
   std::vector<engine::PrefetchMode> prefetch_modes;  // checked before any packing
   for (const auto& m : args.prefetch) prefetch_modes.push_back(engine::prefetch_mode_from(m));
   const std::vector<int> cpus = args.per_cpu ? allowed_cpus() : std::vector<int>{};

@@ -1,11 +1,11 @@
 #include "app/commands.hpp"
 
 #include <fmt/format.h>
-#include <omp.h>
 
 #include <filesystem>
 #include <iostream>
 
+#include "app/thread_count.hpp"
 #include "engine/errors.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
@@ -14,11 +14,6 @@
 namespace densa::app {
 
 namespace fs = std::filesystem;
-
-int use_threads(int requested) {
-  if (requested > 0) omp_set_num_threads(requested);
-  return omp_get_max_threads();
-}
 
 namespace {
 void validate_output(const engine::Parameters& p) {
@@ -47,11 +42,15 @@ int run_command(const RunArgs& args, const RenderHook& render) {
       throw InputError("--out: the directory name is not valid UTF-8");
     p.output.dir = args.out;
   }
-  if (args.threads > 0) p.run.threads = args.threads;
+  if (args.threads) {
+    check_thread_count(*args.threads, 0, "--threads");
+    p.run.threads = *args.threads;
+  }
+  check_thread_count(p.run.threads, 0, "run.threads");
   if (args.force) p.run.force = true;
   validate_output(p);
   engine::Simulation::validate(p);
-  const int threads = use_threads(static_cast<int>(p.run.threads));
+  const int threads = use_threads(static_cast<int>(p.run.threads), std::cerr);
   // Everything that can be refused is checked before the first file is written.
   RunContext ctx;
   ctx.sim = std::make_unique<engine::Simulation>(p);
@@ -74,9 +73,12 @@ int resume_command(const ResumeArgs& args, const RenderHook& render) {
     if (!(*args.strain >= 0.0)) throw InputError("--strain must be >= 0");
     p.shear.strain = *args.strain;
   }
-  if (args.threads > 0) p.run.threads = args.threads;
+  if (args.threads) {
+    check_thread_count(*args.threads, 0, "--threads");
+    p.run.threads = *args.threads;
+  }
   p.output.dir = dir.string();
-  const int threads = use_threads(static_cast<int>(p.run.threads));
+  const int threads = use_threads(static_cast<int>(p.run.threads), std::cerr);
   // Rebuild the simulation object with the updated run length, keeping the restored state.
   RunContext ctx;
   ctx.sim = std::move(ck.sim);

@@ -2,6 +2,7 @@
 // 0 success, 2 bad input, 3 a run that failed physically.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,20 +15,17 @@ struct RunArgs {
   std::string config;
   std::vector<std::string> overrides;
   std::string out;
-  int threads = 0;
+  std::optional<std::int64_t> threads;  // --threads: overrides run.threads (0: OpenMP's default)
   bool force = false;
 };
 
 struct ResumeArgs {
   std::string dir;
   std::optional<double> strain;
-  int threads = 0;
+  std::optional<std::int64_t> threads;  // --threads: overrides the run's run.threads
 };
 
 int run_command(const RunArgs& args, const RenderHook& render);
 int resume_command(const ResumeArgs& args, const RenderHook& render);
-
-// Sets the OpenMP thread count (0: keep the default) and returns the count in use.
-int use_threads(int requested);
 
 }  // namespace densa::app

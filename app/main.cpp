@@ -19,7 +19,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("config", run.config, "config file (TOML)")->required();
   run_cmd->add_option("--set", run.overrides, "override a key: section.key=value (repeatable)");
   run_cmd->add_option("--out", run.out, "output directory (overrides output.dir)");
-  run_cmd->add_option("--threads", run.threads, "OpenMP threads (overrides run.threads)");
+  std::int64_t run_threads = 0;
+  auto* run_threads_opt = run_cmd->add_option(
+      "--threads", run_threads, "OpenMP threads (overrides run.threads; 0: OpenMP's default)");
   run_cmd->add_flag("--force", run.force, "accept a time step beyond the stability limit");
 
   densa::app::ResumeArgs resume;
@@ -27,16 +29,22 @@ int main(int argc, char** argv) {
   auto* resume_cmd = app.add_subcommand("resume", "continue a run from DIR/checkpoint.bin");
   resume_cmd->add_option("dir", resume.dir, "run directory")->required();
   auto* strain_opt = resume_cmd->add_option("--strain", resume_strain, "new total strain");
-  resume_cmd->add_option("--threads", resume.threads, "OpenMP threads");
+  std::int64_t resume_threads = 0;
+  auto* resume_threads_opt = resume_cmd->add_option(
+      "--threads", resume_threads, "OpenMP threads (overrides the run's run.threads)");
 
   densa::app::register_extra_commands(app, exit_code);
 
   try {
     // Subcommands registered with callbacks (render, bench) run inside parse().
     app.parse(argc, argv);
-    if (run_cmd->parsed()) return densa::app::run_command(run, densa::app::render_hook());
+    if (run_cmd->parsed()) {
+      if (run_threads_opt->count() > 0) run.threads = run_threads;
+      return densa::app::run_command(run, densa::app::render_hook());
+    }
     if (resume_cmd->parsed()) {
       if (strain_opt->count() > 0) resume.strain = resume_strain;
+      if (resume_threads_opt->count() > 0) resume.threads = resume_threads;
       return densa::app::resume_command(resume, densa::app::render_hook());
     }
     return exit_code;

@@ -25,14 +25,16 @@ struct CliResult {
   std::string output;  // stdout and stderr
 };
 
-// Runs `densa ARGS` through the shell (ARGS may use shell quoting).
-inline CliResult run_densa(const std::string& args) {
+// Runs `WRAPPER densa ARGS` through the shell (ARGS may use shell quoting), e.g. WRAPPER
+// "taskset -c 0"; an empty WRAPPER runs densa itself.
+inline CliResult run_densa_under(const std::string& wrapper, const std::string& args) {
   // One log per call: ctest runs tests as parallel processes sharing the temp dir.
   static int calls = 0;
   const auto log =
       std::filesystem::path(::testing::TempDir()) /
       ("densa_cli_output_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) + ".txt");
-  const std::string cmd = std::string(DENSA_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+  const std::string cmd = wrapper + (wrapper.empty() ? "" : " ") + std::string(DENSA_BINARY) + " " +
+                          args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -40,5 +42,8 @@ inline CliResult run_densa(const std::string& args) {
   std::filesystem::remove(log);
   return r;
 }
+
+// Runs `densa ARGS` through the shell (ARGS may use shell quoting).
+inline CliResult run_densa(const std::string& args) { return run_densa_under("", args); }
 
 }  // namespace densa::testing_support

@@ -33,6 +33,12 @@ void Simulation::validate(const Parameters& p) {
     throw InputError(fmt::format("system.phi must be in (0, 0.74) (got {})", p.system.phi));
   positive(p.system.radius_small, "system.radii[0]");
   positive(p.system.radius_large, "system.radii[1]");
+  // Type 0 is the small sphere (docs/paraview.md, the fractions' order): [small, large].
+  if (p.system.radius_small > p.system.radius_large)
+    throw InputError(fmt::format(
+        "system.radii = [{}, {}]: the radii are [small, large], the first (type 0) may not be "
+        "larger than the second",
+        p.system.radius_small, p.system.radius_large));
   positive(p.system.density, "system.density");
   if (!(p.system.fraction_small >= 0.0 && p.system.fraction_small <= 1.0))
     throw InputError("system.fractions must be in [0, 1]");

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <toml++/toml.h>
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -194,11 +195,13 @@ void assign(Parameters& p, const Key& k, const toml::node& node, const std::stri
       auto a = as_number(*arr->get(0)), b = as_number(*arr->get(1));
       if (!a || !b) throw bad();
       if (full == "system.fractions") {
-        if (*a < 0 || *b < 0 || *a + *b <= 0)
-          throw InputError(
-              fmt::format("{}: key 'system.fractions' must be two non-negative "
-                          "numbers with a positive sum",
-                          at));
+        // Number fractions of the small and the large spheres: they must add up to 1 (to
+        // rounding: 1e-9), not be rescaled behind the user's back.
+        if (!(*a >= 0.0 && *b >= 0.0) || !(std::abs(*a + *b - 1.0) <= 1e-9))
+          throw InputError(fmt::format(
+              "{}: key 'system.fractions' must be two non-negative number fractions (small, "
+              "large) that sum to 1 (got [{}, {}], sum {})",
+              at, *a, *b, *a + *b));
         p.system.fraction_small = *a / (*a + *b);
       } else {
         auto* r = static_cast<PairRef*>(k.field(p));

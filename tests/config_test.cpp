@@ -27,7 +27,7 @@ TEST(Config, EveryKeyHasADefault) {
 
 TEST(Config, ReadsSectionsArraysAndIntegersAsNumbers) {
   const auto p = io::parse_config(
-      "[system]\nn = 64\nphi = 0.5\nradii = [1, 2]\nfractions = [3, 1]\n[contact]\nkn = 100\n"
+      "[system]\nn = 64\nphi = 0.5\nradii = [1, 2]\nfractions = [0.75, 0.25]\n[contact]\nkn = 100\n"
       "[active]\nphase = \"synchronous\"\n",
       "t", {});
   EXPECT_EQ(p.system.n, 64);

@@ -16,7 +16,8 @@ add_library(densa_render_gl SHARED
   image.cpp
   offscreen_renderer.cpp
   overlay.cpp
-  osmesa_context.cpp)
+  osmesa_context.cpp
+  slab.cpp)
 target_include_directories(densa_render_gl PUBLIC ${PROJECT_SOURCE_DIR})
 # libOSMesa first: its gl* entry points must win over glvnd's libOpenGL/libGL, which VTK's
 # libraries pull in indirectly. Never OpenGL::GL / -lGL / -lOpenGL here.

@@ -176,6 +176,21 @@ ForceChainScene load_scene_file(const fs::path& contacts_vtu, bool with_particle
   vtkPoints* pts = grid->GetPoints();
   if (pts && !pts->GetData()) pts = nullptr;
   const vtkIdType n_points = pts ? pts->GetNumberOfPoints() : 0;
+  // A contacts file holds line cells only (none when nothing touches). Any other file, such
+  // as a particles_*.vtu (vertices) or a box_*.vtu (a hexahedron), has nothing to draw.
+  vtkIdType lines = 0, vertices = 0;
+  for (vtkIdType c = 0; c < n_cells; ++c) {
+    const int type = grid->GetCellType(c);
+    lines += type == VTK_LINE || type == VTK_POLY_LINE;
+    vertices += type == VTK_VERTEX || type == VTK_POLY_VERTEX;
+  }
+  if (n_cells > 0 && lines == 0) {
+    throw InputError(fmt::format(
+        "{}: not a contacts file: its {} cells are {}, not the contact segments densa render "
+        "draws; give a contacts_NNNNNN.vtu, a contacts.pvd or the run directory (--particles "
+        "adds the particles of the particles_NNNNNN.vtu beside it)",
+        contacts_vtu.string(), n_cells, vertices == n_cells ? "particles (vertices)" : "no lines"));
+  }
   vtkNew<vtkIdList> ids;
   scene.segments.reserve(static_cast<std::size_t>(n_cells));
   for (vtkIdType c = 0; c < n_cells && pts; ++c) {

@@ -36,6 +36,7 @@
 #include "render/gl_binding_check.hpp"
 #include "render/osmesa_context.hpp"
 #include "render/overlay.hpp"
+#include "render/slab.hpp"
 
 namespace densa::render {
 namespace {
@@ -56,19 +57,6 @@ class ErrorFlag : public vtkCommand {
   bool failed = false;
   std::string message;
 };
-
-// The length scale of the scene: the box, else the extent of what is drawn, else 1.
-double scene_length(const ForceChainScene& scene) {
-  if (scene.box_length > 0.0) return scene.box_length;
-  double extent = 0.0;
-  for (const auto& s : scene.segments) {
-    for (int a = 0; a < 3; ++a) extent = std::max({extent, std::abs(s.from[a]), std::abs(s.to[a])});
-  }
-  for (const auto& g : scene.spheres) {
-    for (int a = 0; a < 3; ++a) extent = std::max(extent, std::abs(g.centre[a]) + g.radius);
-  }
-  return extent > 0.0 ? extent : 1.0;
-}
 
 }  // namespace
 
@@ -202,8 +190,6 @@ OffscreenRenderer::Impl::~Impl() {
 
 void OffscreenRenderer::Impl::update_chains(const ForceChainScene& scene,
                                             const RenderOptions& options, double length) {
-  const double z_mid = 0.5 * length;
-  const double half_slab = 0.5 * options.slab;
   vtkNew<vtkPoints> pts;
   pts->SetDataTypeToFloat();
   vtkNew<vtkCellArray> lines;
@@ -213,7 +199,7 @@ void OffscreenRenderer::Impl::update_chains(const ForceChainScene& scene,
   radius->SetName("radius");
   pts->Allocate(static_cast<vtkIdType>(2 * scene.segments.size()));
   for (const ChainSegment& s : scene.segments) {
-    if (options.slab > 0.0 && std::abs(0.5 * (s.from[2] + s.to[2]) - z_mid) > half_slab) continue;
+    if (!in_slab(s, options.slab, length)) continue;
     const vtkIdType a = pts->InsertNextPoint(s.from.data());
     const vtkIdType b = pts->InsertNextPoint(s.to.data());
     const vtkIdType ids[2] = {a, b};
@@ -250,7 +236,6 @@ void OffscreenRenderer::Impl::update_spheres(const ForceChainScene& scene,
     sphere_actor->SetVisibility(false);
     return;
   }
-  const double z_mid = 0.5 * length;
   vtkNew<vtkPoints> pts;
   pts->SetDataTypeToFloat();
   vtkNew<vtkCellArray> verts;
@@ -260,7 +245,7 @@ void OffscreenRenderer::Impl::update_spheres(const ForceChainScene& scene,
   colour->SetName("colour");
   colour->SetNumberOfComponents(3);
   for (const SphereGlyph& g : scene.spheres) {
-    if (options.slab > 0.0 && std::abs(g.centre[2] - z_mid) > 0.5 * options.slab) continue;
+    if (!in_slab(g.centre[2], options.slab, length)) continue;
     const vtkIdType id = pts->InsertNextPoint(g.centre.data());
     verts->InsertNextCell(1, &id);
     radius->InsertNextValue(static_cast<float>(sphere_scale * g.radius));

@@ -1,5 +1,6 @@
 #include "render/render_command.hpp"
 
+#include <unistd.h>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "render/load_scene.hpp"
 #include "render/offscreen_renderer.hpp"
 #include "render/render_options.hpp"
+#include "render/slab.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,7 +33,10 @@ struct BadInput : std::runtime_error {
 RenderOptions options_from(const RenderCommandArgs& args) {
   RenderOptions o;
   const auto size = parse_size(args.size);
-  if (!size) throw BadInput("--size '" + args.size + "': expected WxH, e.g. 1600x1200");
+  if (!size)
+    throw BadInput(fmt::format(
+        "--size '{}': expected WxH, W and H whole numbers of pixels from {} to {}, e.g. 1600x1200",
+        args.size, min_image_side, max_image_side));
   std::tie(o.width, o.height) = *size;
   const auto view = parse_view(args.view);
   if (!view) throw BadInput("--view '" + args.view + "': expected xy or iso");
@@ -50,12 +55,23 @@ RenderOptions options_from(const RenderCommandArgs& args) {
   return o;
 }
 
-void check_output(const std::string& out) {
+// --out names a file (with --movie the stem of the files) in a directory that exists and this
+// process may write.
+void check_output(const std::string& out, bool movie) {
   if (out.empty()) throw BadInput("--out is required");
-  const fs::path parent = fs::path(out).parent_path();
+  const fs::path path(out);
   std::error_code ec;
+  if (fs::is_directory(path, ec) || !path.has_filename()) {
+    throw BadInput(fmt::format("--out {}: a directory; give a file name, e.g. {}", out,
+                               (path / (movie ? "chains" : "chains.png")).string()));
+  }
+  const fs::path parent = path.parent_path();
   if (!parent.empty() && !fs::is_directory(parent, ec)) {
     throw BadInput("--out " + out + ": no directory " + parent.string());
+  }
+  if (::access(parent.empty() ? "." : parent.c_str(), W_OK) != 0) {
+    throw BadInput(fmt::format("--out {}: cannot write into {}", out,
+                               parent.empty() ? "the current directory" : parent.string()));
   }
 }
 
@@ -128,7 +144,8 @@ std::optional<std::pair<int, int>> parse_size(std::string_view text) {
   auto parse = [](std::string_view s) -> std::optional<int> {
     int v = 0;
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || end != s.data() + s.size() || v < 16 || v > 16384) return std::nullopt;
+    if (ec != std::errc() || end != s.data() + s.size() || v < min_image_side || v > max_image_side)
+      return std::nullopt;
     return v;
   };
   const auto w = parse(text.substr(0, x));
@@ -140,7 +157,7 @@ std::optional<std::pair<int, int>> parse_size(std::string_view text) {
 int run_render_command(const RenderCommandArgs& args) {
   try {
     const RenderOptions options = options_from(args);
-    check_output(args.out);
+    check_output(args.out, args.movie);
     if (args.movie) {
       if (args.frame || args.strain)
         throw BadInput("--movie takes --from/--to, not --frame/--strain");
@@ -155,8 +172,13 @@ int run_render_command(const RenderCommandArgs& args) {
     const ForceChainScene scene = load_scene(args.input, selection, options.particles);
     OffscreenRenderer renderer(options.width, options.height);
     renderer.render_png(scene, options, args.out);
-    fmt::print("wrote {} ({} contact segments, strain {:g})\n", args.out, scene.segments.size(),
-               scene.strain);
+    const std::size_t drawn = segments_in_slab(scene, options.slab);
+    if (options.slab > 0.0) {
+      fmt::print("wrote {} ({} of {} contact segments, those in the slab of {:g}; strain {:g})\n",
+                 args.out, drawn, scene.segments.size(), options.slab, scene.strain);
+    } else {
+      fmt::print("wrote {} ({} contact segments, strain {:g})\n", args.out, drawn, scene.strain);
+    }
     return 0;
   } catch (const BadInput& e) {
     fmt::print(stderr, "densa render: {}\n", e.what());

@@ -39,7 +39,12 @@ int run_render_command(const RenderCommandArgs& args);
 // run_render_command's result in `exit_code` (which must outlive app.parse()).
 void register_render_command(CLI::App& app, int& exit_code);
 
-// "1600x1200" -> {1600, 1200}; nothing unless both are integers in [16, 16384].
+// The sides a picture may have, in pixels.
+inline constexpr int min_image_side = 16;
+inline constexpr int max_image_side = 16384;
+
+// "1600x1200" -> {1600, 1200}; nothing unless both are integers in [min_image_side,
+// max_image_side].
 std::optional<std::pair<int, int>> parse_size(std::string_view text);
 
 }  // namespace densa::render

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include <fmt/format.h>
+
 #include "engine/cell_list.hpp"
 #include "engine/errors.hpp"
 #include "engine/pair_list.hpp"
@@ -142,9 +144,12 @@ PackingResult make_packing(const SystemParams& s, ParticleStore& store, double t
   if (s.n <= 0) throw InputError("system.n must be positive");
   if (!(s.phi > 0.0) || s.phi >= 0.74)
     throw InputError("system.phi must be in (0, 0.74): a sphere packing cannot be denser");
-  if (s.phi > 0.66)
-    throw InputError("system.phi = " + std::to_string(s.phi) +
-                     " is above random close packing (~0.64): no random packing can be made");
+  if (s.phi > max_packing_phi)
+    throw InputError(fmt::format(
+        "system.phi = {} is above {}, the densest volume fraction at which the initial packing "
+        "brings the overlaps below {} a' (docs/model.md, \"Dynamics\"; random close packing of "
+        "spheres is near 0.64)",
+        s.phi, max_packing_phi, tolerance));
   const auto n = static_cast<std::size_t>(s.n);
   const double L = box_length_for(s);
   const LeesEdwardsBox box(L, 0.0);
@@ -192,10 +197,15 @@ PackingResult make_packing(const SystemParams& s, ParticleStore& store, double t
     const bool last = stage == stages;
     worst = relaxer.relax(last ? tolerance : 10.0 * tolerance, last ? 20000 : 2000);
   }
-  if (worst > 0.05)
-    throw InputError("system.phi = " + std::to_string(s.phi) +
-                     ": could not make a packing (max overlap " + std::to_string(worst) +
-                     " a' after relaxation); phi is too close to or above random close packing");
+  // A packing that jams before the tolerance (it then stays where it is: ten times the
+  // iterations leave its overlap unchanged, docs/model.md) is refused, so that every run starts
+  // with max overlap <= tolerance.
+  if (!(worst <= tolerance))
+    throw InputError(fmt::format(
+        "system.phi = {}, system.seed = {}, system.n = {}: the initial packing jammed with "
+        "overlaps of {:.2g} a' (a run starts below {} a'); lower system.phi, or try another "
+        "system.seed",
+        s.phi, s.seed, s.n, worst, tolerance));
 
   for (std::size_t i = 0; i < n; ++i) {
     const double a = full_radius[i];

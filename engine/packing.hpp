@@ -1,8 +1,8 @@
-// A reproducible random bidisperse packing at volume fraction phi (SPEC §1 "Initial state").
-// Random centres, then the radii are grown in stages from a dilute start to full size while a
-// Jacobi relaxation of the harmonic overlap energy E = sum delta^2 / 2 removes the overlaps
-// (each step moves particle i by 0.4 * sum_j delta_ij n_ij). Works up to random close packing
-// (~0.64); above, the overlaps cannot be removed and an InputError says so.
+// A reproducible random bidisperse packing at volume fraction phi (docs/model.md, "Dynamics").
+// Random centres, then the radii are grown in ten stages from phi = 0.2 to full size while a
+// FIRE minimisation of the harmonic overlap energy E = sum delta^2 / 2 removes the overlaps,
+// down to max delta/a' <= the tolerance (1e-3). Volume fractions above max_packing_phi, and a
+// packing that jams above the tolerance, are refused with an InputError.
 #pragma once
 
 #include "engine/lees_edwards_box.hpp"
@@ -16,6 +16,13 @@ struct PackingResult {
   double max_overlap = 0.0;  // delta / a' after relaxation
   int iterations = 0;
 };
+
+// The densest volume fraction make_packing accepts. Measured with bench/packing_limit.sh for
+// the default radii [1, 1.4] and fractions [0.5, 0.5]: at phi = 0.64 the packing reaches
+// overlaps below 1e-3 a' for 10 of 10 seeds at N = 1000 and 8 of 10 at N = 500 (the other two
+// jam at 1.5e-3 and 3.2e-3 a' and are refused), for every seed tried at 0.6375 and below; from
+// 0.645 on nearly every packing jams (overlaps 1e-3 to 5e-2 a' at 0.645-0.66).
+inline constexpr double max_packing_phi = 0.64;
 
 // Box side for N spheres at volume fraction phi: sum 4/3 pi a_i^3 = phi L^3.
 double box_length_for(const SystemParams& s);

@@ -2,7 +2,7 @@
 contact network as tubes coloured by |force|, and the sheared periodic box.
 
     pvpython examples/paraview_state.py RUN_DIR                  # writes RUN_DIR/densa.pvsm
-    pvpython examples/paraview_state.py RUN_DIR --screenshot a.png
+    pvpython examples/paraview_state.py RUN_DIR --screenshot a.png [--size 1600x1200]
     pvpython examples/paraview_state.py RUN_DIR --interact       # keep a window open
 
 then File > Load State... > RUN_DIR/densa.pvsm in the ParaView GUI (choose "Search files
@@ -39,8 +39,16 @@ FORCE_COLOURS = ["#f7d13d", "#fb9b06", "#ed6925", "#cf4446", "#a52c60", "#781c6d
 # default text colour is white, which on a white background hides the colour bar's labels.
 FOREGROUND = [0.1, 0.1, 0.1]
 
-# Pixels of --screenshot, densa render's default size.
-SCREENSHOT_SIZE = [1600, 1200]
+
+def image_size(text):
+    """--size WxH: two whole numbers of pixels, 16 to 16384 each (densa render's limits)."""
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected WxH, e.g. 1600x1200, not " + repr(text))
+    if not (16 <= width <= 16384 and 16 <= height <= 16384):
+        raise argparse.ArgumentTypeError("W and H must be from 16 to 16384: " + repr(text))
+    return [width, height]
 
 
 def parse_arguments():
@@ -52,6 +60,8 @@ def parse_arguments():
     parser.add_argument("--state", default=None,
                         help="state file to write (default RUN_DIR/densa.pvsm; '' for none)")
     parser.add_argument("--screenshot", default=None, help="PNG of the last time step")
+    parser.add_argument("--size", type=image_size, default=[1600, 1200],
+                        help="screenshot size WxH in pixels (default 1600x1200, as densa render)")
     parser.add_argument("--interact", action="store_true",
                         help="keep an interactive render window open (pvpython only)")
     parser.add_argument("--tube-radius", type=float, default=None,
@@ -199,7 +209,7 @@ def main():
     view.CameraViewUp = [0.0, 1.0, 0.0]
     view.CameraParallelProjection = 1
     if args.screenshot:
-        view.ViewSize = SCREENSHOT_SIZE  # text at its own size, not scaled up with the picture
+        view.ViewSize = args.size  # text at its own size, not scaled up with the picture
     view.ResetCamera()
     Render(view)
 
@@ -208,7 +218,7 @@ def main():
         SaveState(state)
         print("state written to " + state)
     if args.screenshot:
-        SaveScreenshot(args.screenshot, view, ImageResolution=SCREENSHOT_SIZE)
+        SaveScreenshot(args.screenshot, view, ImageResolution=args.size)
         print("screenshot written to " + args.screenshot)
     if args.interact:
         Interact(view)

@@ -24,6 +24,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkIOImage import vtkPNGReader
 
 failures = []
+SIZE = [640, 480]
 
 
 def check(condition, message):
@@ -77,9 +78,11 @@ def main():
             os.remove(f)
 
     # As a user runs it.
+    # A small picture: software rendering of translucent spheres costs time by the pixel.
     done = subprocess.run([pvpython, script, run_dir, "--state", state, "--screenshot",
-                           screenshot], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                          text=True, check=False)
+                           screenshot, "--size", "{}x{}".format(*SIZE)],
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          check=False)
     check(done.returncode == 0,
           "{} exited with {}:\n{}".format(script, done.returncode, done.stdout))
     if done.returncode != 0:
@@ -88,8 +91,7 @@ def main():
     check(os.path.getsize(state) > 0, state + " is empty")
     pixels = read_png(screenshot)
     height, width = pixels.shape[:2]
-    check((width, height) == (1600, 1200), "screenshot is {}x{}, not 1600x1200".format(
-        width, height))
+    check([width, height] == SIZE, "screenshot is {}x{}, not {}x{}".format(width, height, *SIZE))
     grey = pixels.mean(axis=2)
     # A blank picture (the background alone) has no variance; the particles, tubes, box and
     # colour bar cover a good part of it.

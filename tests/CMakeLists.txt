@@ -59,3 +59,6 @@ else()
   message(WARNING "no python3 with numpy, scipy, pandas, matplotlib and pytest: the tests of "
                   "examples/paper are not registered (bash .ci/install-deps.sh installs them)")
 endif()
+
+# ParaView reads the run's .pvd series; examples/paraview_state.py works (tests/paraview/).
+add_subdirectory(paraview)

@@ -76,12 +76,13 @@ TEST(Console, AProgressLineIsUpdatedInPlaceOnATerminalAndKeptOutOfTheLog) {
   testing_support::ScratchDir scratch("densa_console_");
   const fs::path out = scratch.path / "out";
   const auto r = testing_support::run_densa_on_a_terminal(
-      {"run", config(scratch.path, 0.01).string(), "--out", out.string(), "--threads", "1"});
+      {"run", config(scratch.path, 0.05).string(), "--out", out.string(), "--threads", "1"});
   ASSERT_EQ(r.code, 0) << r.output;
-  // "\rstep N/5000 (P %)  strain S/0.01  R steps/s  ETA H:MM:SS", then cleared to the end of
+  // 25000 steps of 200 spheres: seconds even on a fast node, against the line's 0.25 s update.
+  // "\rstep N/25000 (P %)  strain S/0.05  R steps/s  ETA H:MM:SS", then cleared to the end of
   // the line.
   const std::regex progress(
-      R"(\rstep [0-9]+/5000 \([0-9.]+ %\)  strain [0-9.e-]+/0\.01  [0-9.e+]+ steps/s  ETA [0-9]+:[0-9]{2}:[0-9]{2}\x1b\[K)");
+      R"(\rstep [0-9]+/25000 \([0-9.]+ %\)  strain [0-9.e-]+/0\.05  [0-9.e+]+ steps/s  ETA [0-9]+:[0-9]{2}:[0-9]{2}\x1b\[K)");
   EXPECT_TRUE(std::regex_search(r.output, progress)) << r.output;
   const std::string log = read_file(out / "log.txt");
   EXPECT_EQ(log.find("ETA"), std::string::npos) << log;

@@ -283,12 +283,18 @@ void BM_RunDirection(benchmark::State& state) {
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.active[i]) ids.push_back(ps.id[i]);
   std::vector<eng::TumbleClock> clocks(ids.size());
+  std::vector<eng::Vec3> origins(ids.size());
   double runs = activity.runs_since_start(s.sim->time());
   const double step_runs = 2e-3 / 1.0;  // dt / tau_p of the benchmarked system
   for (auto _ : state) {
     double sum = 0.0;
     for (std::size_t a = 0; a < ids.size(); ++a)
-      sum += activity.run_direction(ids[a], runs, clocks[a]).x;
+      sum += activity
+                 .run_direction(ids[a], runs, clocks[a], origins[a],
+                                [&] {
+                                  return eng::Vec3{runs, 0.0, 0.0};
+                                })
+                 .x;
     runs += step_runs;
     benchmark::DoNotOptimize(sum);
   }

@@ -39,6 +39,8 @@ Frame synthetic_frame(std::size_t n) {
     p.position.push_back({l * unit(rng), l * unit(rng), l * unit(rng)});
     p.velocity.push_back(random_vec(1.0));
     p.nonaffine_velocity.push_back(random_vec(0.1));
+    p.unwrapped.push_back(p.position.back());
+    p.nonaffine_displacement.push_back(random_vec(1.0));
     p.omega.push_back(random_vec(1.0));
     p.force.push_back(random_vec(10.0));
     p.torque.push_back(random_vec(1.0));

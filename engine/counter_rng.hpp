@@ -10,7 +10,13 @@
 
 namespace densa::engine {
 
-enum class RngStream : std::uint64_t { active_set = 1, phase = 2, direction = 3, packing = 4 };
+enum class RngStream : std::uint64_t {
+  active_set = 1,
+  phase = 2,
+  direction = 3,
+  packing = 4,
+  run_length = 5
+};
 
 inline std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;

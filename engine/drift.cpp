@@ -29,6 +29,7 @@ DriftKernel Drift::kernel(ParticleStore& p, const SizeClasses& classes, const Le
   k.velocity = p.velocity.data();
   k.omega = p.omega.data();
   k.displacement = p.displacement.data();
+  k.image = p.image.data();
   k.force = p.force.data();
   k.torque = p.torque.data();
   k.type = p.type.data();

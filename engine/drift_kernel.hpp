@@ -1,6 +1,6 @@
 // One particle's opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
-//   u += dt/2 F/m,  w += dt/2 T/I,  r += dt u  (wrapped through the Lees–Edwards box; m and I
-//   of the particle's size class),
+//   u += dt/2 F/m,  w += dt/2 T/I,  r += dt u  (wrapped through the Lees–Edwards box, which
+//   counts the particle's images; m and I of the particle's size class),
 // and the non-affine displacement (u - rate y x) dt that the skin criterion adds up. Drift::run
 // applies it to every particle before a step's pair pass; inside a batch of steps
 // (Simulation::run_steps) the particle pass of one step applies it to each particle right after
@@ -30,6 +30,7 @@ struct DriftKernel {
   Vec3* velocity = nullptr;
   Vec3* omega = nullptr;
   Vec3* displacement = nullptr;
+  PeriodicImage* image = nullptr;
   const Vec3* force = nullptr;
   const Vec3* torque = nullptr;
   const std::int32_t* type = nullptr;
@@ -55,7 +56,7 @@ struct DriftKernel {
     displacement[i] += dt * na;
     disp2 = std::max(disp2, norm2(displacement[i]));
     Vec3 r = position[i] + dt * u;
-    box.wrap(r, u);
+    box.wrap(r, u, image[i]);
     position[i] = r;
     velocity[i] = u;
     omega[i] = w;

@@ -6,10 +6,17 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 
 #include "engine/vec3.hpp"
 
 namespace densa::engine {
+
+// How many box lengths a particle's wrapping has moved it by, per axis, since its unwrapped
+// position was its position: LeesEdwardsBox::wrap() counts, LeesEdwardsBox::unwrap() adds back.
+struct PeriodicImage {
+  std::int64_t x = 0, y = 0, z = 0;
+};
 
 struct PairImage {
   Vec3 r;           // r_i - r_j(image): minimum-image separation
@@ -26,10 +33,13 @@ class LeesEdwardsBox {
   double volume() const { return length_ * length_ * length_; }
   double shear_rate() const { return shear_rate_; }
   double offset() const { return offset_; }
-  // Set the offset from the accumulated strain: offset = (strain * L) mod L.
+  // Set the offset from the accumulated strain: offset = (strain * L) mod L, and the whole
+  // turns (strain * L - offset) / L it has made.
   void set_strain(double strain) {
-    offset_ = std::fmod(strain * length_, length_);
+    const double shift = strain * length_;
+    offset_ = std::fmod(shift, length_);
     if (offset_ < 0) offset_ += length_;
+    offset_turns_ = static_cast<std::int64_t>(std::nearbyint((shift - offset_) * inv_length_));
   }
 
   // Minimum-image separation r_i - r_j across periodic and Lees–Edwards boundaries.
@@ -56,21 +66,33 @@ class LeesEdwardsBox {
   // Brings a particle back into [0, L)^3; crossing y shifts x by the offset and u_x by rate*L,
   // so the non-affine velocity u_x - rate*y is unchanged.
   void wrap(Vec3& r, Vec3& u) const {
+    PeriodicImage ignored;
+    wrap(r, u, ignored);
+  }
+  // The same, and `image` counts the lengths it moved r by (see unwrap()).
+  void wrap(Vec3& r, Vec3& u, PeriodicImage& image) const {
     if (r.y >= length_ || r.y < 0.0) {
-      const double ny = std::floor(r.y / length_);
-      r.y -= ny * length_;
+      const double ny = into_box(r.y);
       r.x -= ny * offset_;
       u.x -= ny * shear_rate_ * length_;
-      if (r.y >= length_) r.y -= length_;  // guard against rounding to exactly L
+      const auto n = static_cast<std::int64_t>(ny);
+      image.y += n;
+      // The x shift of the image above is offset = strain L - turns L: its turns are x images.
+      image.x -= n * offset_turns_;
     }
-    if (r.x >= length_ || r.x < 0.0) {
-      r.x -= std::floor(r.x / length_) * length_;
-      if (r.x >= length_) r.x -= length_;
-    }
-    if (r.z >= length_ || r.z < 0.0) {
-      r.z -= std::floor(r.z / length_) * length_;
-      if (r.z >= length_) r.z -= length_;
-    }
+    if (r.x >= length_ || r.x < 0.0) image.x += static_cast<std::int64_t>(into_box(r.x));
+    if (r.z >= length_ || r.z < 0.0) image.z += static_cast<std::int64_t>(into_box(r.z));
+  }
+
+  // The unwrapped position of a particle at r whose wrapping counted `image`: where it is in
+  // the unbounded sheared space, whose copy k_y boxes up is displaced by k_y strain L in x
+  // (docs/model.md, "Unwrapped positions"). Continuous in time, moving with the particle's
+  // own velocity u + k_y rate L x (the velocity u stored is its image's in [0, L)^3).
+  Vec3 unwrap(const Vec3& r, const PeriodicImage& image) const {
+    const std::int64_t x_images = image.x + image.y * offset_turns_;
+    return {r.x + static_cast<double>(x_images) * length_ + static_cast<double>(image.y) * offset_,
+            r.y + static_cast<double>(image.y) * length_,
+            r.z + static_cast<double>(image.z) * length_};
   }
 
   // Background flow U(r) = rate * y x, vorticity Omega = -rate/2 z (SPEC §1).
@@ -82,6 +104,21 @@ class LeesEdwardsBox {
   double inv_length_ = 1.0;
   double shear_rate_ = 0.0;
   double offset_ = 0.0;
+  std::int64_t offset_turns_ = 0;
+
+  // Moves c into [0, L) by a whole number n of lengths, c -= n L, and returns n. A c a rounding
+  // error below a multiple of L (c - n L rounds to L) or above one (rounds below 0) ends on
+  // that multiple's face, with n counted to match.
+  double into_box(double& c) const {
+    double n = std::floor(c / length_);
+    double moved = c - n * length_;
+    if (moved >= length_) {
+      n += 1.0;
+      moved = c - n * length_;
+    }
+    c = moved < 0.0 ? 0.0 : moved;
+    return n;
+  }
 };
 
 }  // namespace densa::engine

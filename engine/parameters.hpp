@@ -43,7 +43,9 @@ struct ActiveParams {
   double force = 0.0;        // F_a
   double persistence = 1.0;  // tau_p
   double start_strain = 0.0;
-  std::string phase = "random";  // "random" | "synchronous"
+  std::string phase = "random";  // "random" | "synchronous" (the fixed clock's phases)
+  std::string clock = "fixed";   // "fixed" (a tumble every tau_p) | "poisson" (at rate 1/tau_p)
+  bool zero_net_force = false;   // subtract the active particles' mean active force
 };
 
 struct RunParams {

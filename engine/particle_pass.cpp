@@ -43,6 +43,7 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
   const bool active_on = activity.on_at(time);
   const double fa = activity.force();
   const double runs = activity.runs_since_start(time);
+  const Vec3 mean_direction = activity.mean_direction();
   const Vec3 vorticity = box.flow_vorticity();
   const std::size_t n = p.size();
   PairSum* particle_sum = particle_sum_.data();
@@ -124,8 +125,12 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
       // Stokes drag F = 6 pi eta a (U(r) - u), T = 8 pi eta a^3 (Omega - w)  (SPEC §1 item 1)
       f += drag_of[cls] * (box.flow_velocity(p.position[i]) - p.velocity[i]);
       t += rotational_drag_of[cls] * (vorticity - p.omega[i]);
-      // Activity F_a e_i (SPEC §1 item 4)
-      if (active_on && p.active[i]) f += fa * activity.run_direction(p.id[i], runs, p.tumble[i]);
+      // Activity F_a (e_i - <e>), <e> = 0 unless the net active force is zeroed (docs/model.md,
+      // "Activity"); a tumble keeps the particle's unwrapped position as its run's origin.
+      if (active_on && p.active[i])
+        f += fa * (activity.run_direction(p.id[i], runs, p.tumble[i], p.run_origin[i], [&] {
+               return box.unwrap(p.position[i], p.image[i]);
+             }) - mean_direction);
       f += p.external_force[i];
       p.force[i] = f;
       p.torque[i] = t;

@@ -21,6 +21,8 @@ void ParticleStore::resize(std::size_t n) {
   resize_on_huge_pages(force, n);
   resize_on_huge_pages(torque, n);
   resize_on_huge_pages(displacement, n);
+  resize_on_huge_pages(nonaffine_before_build, n);
+  resize_on_huge_pages(image, n);
   resize_on_huge_pages(external_force, n);
   resize_on_huge_pages(radius, n);
   resize_on_huge_pages(mass, n);
@@ -29,6 +31,7 @@ void ParticleStore::resize(std::size_t n) {
   resize_on_huge_pages(type, n);
   resize_on_huge_pages(active, n);
   resize_on_huge_pages(tumble, n);
+  resize_on_huge_pages(run_origin, n);
 }
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
@@ -38,6 +41,8 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   permute_field(force, order);
   permute_field(torque, order);
   permute_field(displacement, order);
+  permute_field(nonaffine_before_build, order);
+  permute_field(image, order);
   permute_field(external_force, order);
   permute_field(radius, order);
   permute_field(mass, order);
@@ -46,6 +51,7 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   permute_field(type, order);
   permute_field(active, order);
   permute_field(tumble, order);
+  permute_field(run_origin, order);
 }
 
 }  // namespace densa::engine

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/lees_edwards_box.hpp"
 #include "engine/tumble_clock.hpp"
 #include "engine/vec3.hpp"
 
@@ -19,12 +20,18 @@ inline double sphere_mass(double density, double a) {
 inline double sphere_inertia(double mass, double a) { return 0.4 * mass * a * a; }
 
 struct ParticleStore {
-  std::vector<Vec3> position;        // in [0, L)^3
-  std::vector<Vec3> velocity;        // lab-frame velocity u_i
-  std::vector<Vec3> omega;           // angular velocity
-  std::vector<Vec3> force;           // total force of the last evaluation
-  std::vector<Vec3> torque;          // total torque of the last evaluation
-  std::vector<Vec3> displacement;    // sum of u dt since the last neighbour build
+  std::vector<Vec3> position;      // in [0, L)^3
+  std::vector<Vec3> velocity;      // lab-frame velocity u_i
+  std::vector<Vec3> omega;         // angular velocity
+  std::vector<Vec3> force;         // total force of the last evaluation
+  std::vector<Vec3> torque;        // total torque of the last evaluation
+  std::vector<Vec3> displacement;  // non-affine sum of u dt since the last neighbour build
+  // The non-affine displacement from the start of the run to the last neighbour build (the
+  // builds add `displacement` in): + displacement, to now (docs/model.md, "Unwrapped positions").
+  std::vector<Vec3> nonaffine_before_build;
+  // The lengths wrapping moved each particle by: LeesEdwardsBox::unwrap(position, image) is its
+  // unwrapped position.
+  std::vector<PeriodicImage> image;
   std::vector<Vec3> external_force;  // constant body force (0 by default; tests, probes)
   // One radius, mass and moment of inertia per size class (`type`): the force pass takes them
   // per class at each neighbour build (engine/size_classes.hpp); Simulation::refresh() after a
@@ -35,7 +42,10 @@ struct ParticleStore {
   std::vector<std::int64_t> id;    // stable id, 0..N-1, survives sorting
   std::vector<std::int32_t> type;  // size class: 0 small, 1 large
   std::vector<std::uint8_t> active;
-  std::vector<TumbleClock> tumble;  // the activity's per-particle cache (derived, not saved)
+  std::vector<TumbleClock> tumble;  // the activity's per-particle clock
+  // An active particle's unwrapped position when its run began (the swim stress,
+  // engine/stress.hpp).
+  std::vector<Vec3> run_origin;
 
   std::size_t size() const { return position.size(); }
   void resize(std::size_t n);

@@ -54,6 +54,13 @@ void Simulation::validate(const Parameters& p) {
   if (p.active.phase != "random" && p.active.phase != "synchronous")
     throw InputError("active.phase must be \"random\" or \"synchronous\" (got \"" + p.active.phase +
                      "\")");
+  if (p.active.clock != "fixed" && p.active.clock != "poisson")
+    throw InputError("active.clock must be \"fixed\" or \"poisson\" (got \"" + p.active.clock +
+                     "\")");
+  if (p.active.clock == "poisson" && p.active.phase == "synchronous")
+    throw InputError(
+        "active.phase = \"synchronous\" is for active.clock = \"fixed\": the Poisson clock has "
+        "no phases (every particle's first run starts at active.start_strain)");
   non_negative(p.run.dt, "run.dt");
   positive(p.run.skin, "run.skin");
   positive(p.run.max_overlap, "run.max_overlap");
@@ -133,8 +140,14 @@ Simulation::Simulation(const Parameters& p) : params_(p) {
 Simulation::Simulation(const Parameters& p, ParticleStore particles, double box_length)
     : params_(p), particles_(std::move(particles)), box_(box_length, p.shear.rate) {
   activity_ = Activity(p.active, static_cast<std::uint64_t>(p.system.seed), p.shear.rate);
-  // A store filled field by field (checkpoint, tests) has no clocks: fresh ones, filled on use.
-  particles_.tumble.assign(particles_.size(), TumbleClock{});
+  // A store filled field by field (tests) may leave out the unwrapping and the clocks: none
+  // counted yet (the unwrapped positions start at the positions), fresh clocks filled on use.
+  const std::size_t n = particles_.size();
+  if (particles_.tumble.size() != n) particles_.tumble.assign(n, TumbleClock{});
+  if (particles_.run_origin.size() != n) particles_.run_origin.assign(n, Vec3{});
+  if (particles_.image.size() != n) particles_.image.assign(n, PeriodicImage{});
+  if (particles_.nonaffine_before_build.size() != n)
+    particles_.nonaffine_before_build.assign(n, Vec3{});
   dt_ = p.run.dt > 0.0 ? p.run.dt : default_time_step(p);
   forces_ = ForceCompute(p);
   cutoff_ = PairCutoff{p.lubrication.enabled ? p.lubrication.h_cut : 0.0,
@@ -151,7 +164,26 @@ void Simulation::set_clock(double time, std::int64_t step) {
 
 void Simulation::refresh() {
   rebuild_neighbors();
+  set_mean_active_direction();
   evaluate_forces(0.0, true);
+}
+
+void Simulation::set_mean_active_direction() {
+  Vec3 mean{};
+  if (activity_.zero_net_force() && activity_.on_at(time_)) {
+    // Serial, in store order: the same sum for any thread count. The directions depend on the
+    // time alone, so the drift may come before or after.
+    const ParticleStore& p = particles_;
+    const double runs = activity_.runs_since_start(time_);
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!p.active[i]) continue;
+      mean += activity_.direction_at(p.id[i], runs, p.tumble[i]);
+      ++count;
+    }
+    if (count > 0) mean *= 1.0 / static_cast<double>(count);
+  }
+  activity_.set_mean_direction(mean);
 }
 
 void Simulation::evaluate_forces(double half_kick, bool detail) {
@@ -186,9 +218,14 @@ void Simulation::rebuild_neighbors() {
   const auto builds = pairs_.builds();
   if (params_.run.sort_every > 0 && builds % params_.run.sort_every == 0) spatial_sort();
   pairs_.build(particles_, box_, cutoff_, max_radius_);
+  // The non-affine displacement since the last build joins the run's.
   Vec3* displacement = particles_.displacement.data();
+  Vec3* before_build = particles_.nonaffine_before_build.data();
 #pragma omp parallel for schedule(static) if (opens_team(particles_.size()))
-  for (std::size_t i = 0; i < particles_.size(); ++i) displacement[i] = Vec3{};
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    before_build[i] += displacement[i];
+    displacement[i] = Vec3{};
+  }
   build_time_ = time_;
   timers_.neighbor += omp_get_wtime() - t0;
 }
@@ -283,6 +320,7 @@ void Simulation::advance(bool fuse_next) {
   ++step_;
   time_ = static_cast<double>(step_) * dt_;
   box_.set_strain(strain());
+  set_mean_active_direction();
   const auto threads = static_cast<std::size_t>(omp_get_max_threads());
   if (drift_result_.size() < threads) drift_result_.resize(threads);
 

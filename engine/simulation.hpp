@@ -102,6 +102,8 @@ class Simulation {
   void advance(bool fuse_next);
   // n steps, the pair detail on the inner ones and the last as given (run_steps).
   void run_batch(std::int64_t n, bool detail_inside, bool detail_at_end);
+  // The activity's mean direction at time_ (Activity::mean_direction), before its forces.
+  void set_mean_active_direction();
   void check_health(const ForceStats& s);
   // A position or velocity that is not a number after the drift: names the particle.
   [[noreturn]] void throw_non_finite_motion() const;

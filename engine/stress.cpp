@@ -29,12 +29,17 @@ StressParts compute_stress(const Simulation& sim) {
   const double rate = sim.params().shear.rate;
   const double d = inv_v * (20.0 / 3.0) * M_PI * eta * sum_a3 * 0.5 * rate;
   s.drag.t[0][1] = s.drag.t[1][0] = d;
+  // The swim stress: each active force with the particle's unwrapped displacement since its
+  // run began (a particle whose run has not begun adds nothing).
   const auto& act = sim.activity();
   if (act.on_at(sim.time())) {
+    const double runs = act.runs_since_start(sim.time());
     for (std::size_t i = 0; i < p.size(); ++i) {
-      if (!p.active[i]) continue;
-      const Vec3 f = act.force() * act.direction(p.id[i], sim.time());
-      add_outer(s.active, f, p.position[i], -inv_v);
+      if (!p.active[i] || p.tumble[i].index == TumbleClock::kNoRun) continue;
+      const Vec3 f =
+          act.force() * (act.direction_at(p.id[i], runs, p.tumble[i]) - act.mean_direction());
+      const Vec3 run = box.unwrap(p.position[i], p.image[i]) - p.run_origin[i];
+      add_outer(s.active, run, f, -inv_v);
     }
   }
   return s;

@@ -1,7 +1,8 @@
 // One active particle's run-and-tumble clock, kept beside the particle in the store (it moves
-// with it when the store is sorted): its phase p_i and its last tumble index k_i with the
-// direction e_i of that run (SPEC §1 item 4). It is a cache of what the seed and the id fix: a
-// default clock is filled on first use, so it is not saved in checkpoints.
+// with it when the store is sorted): its run (tumble index k_i) with that run's direction e_i,
+// and what finds the next tumble (docs/model.md, "Activity"): the fixed clock's phase p_i, a
+// cache of what the seed and the id fix, or the Poisson clock's end of the run. A default clock
+// is filled on first use; checkpoints save the index and the end of the run.
 #pragma once
 
 #include <cstdint>
@@ -12,8 +13,10 @@
 namespace densa::engine {
 
 struct TumbleClock {
-  double phase = -1.0;  // < 0: not known yet
-  std::int64_t index = std::numeric_limits<std::int64_t>::min();
+  static constexpr std::int64_t kNoRun = std::numeric_limits<std::int64_t>::min();
+  double phase = -1.0;   // fixed clock: p_i; < 0: not known yet
+  double run_end = 0.0;  // Poisson clock: where run `index` ends, in persistence times since t_on
+  std::int64_t index = kNoRun;  // the run whose direction is held; kNoRun: none yet
   Vec3 direction{};
 };
 

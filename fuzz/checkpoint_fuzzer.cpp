@@ -47,7 +47,9 @@ void repair_header(std::string& file) {
   if (len > size - 8) return;
   try {
     const auto p = densa::io::parse_config(std::string(payload + 8, len), "embedded", {});
-    const std::uint64_t hash = densa::io::physics_hash(p);
+    std::uint32_t version = 0;
+    std::memcpy(&version, file.data() + 8, 4);
+    const std::uint64_t hash = densa::io::checkpoint_physics_hash(p, version);
     std::memcpy(file.data() + 16, &hash, 8);
   } catch (const densa::InputError&) {
   }

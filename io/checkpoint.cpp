@@ -177,7 +177,39 @@ void check_restored_state(const Reader& r, const engine::Parameters& prm,
   }
 }
 
+// The unwrapping and the run-and-tumble clocks (format version 2): numbers the engine can go
+// on from. A run index is one the clock could hold by `time` (no run, or one of at most 2^52).
+void check_restored_runs(const Reader& r, const engine::Activity& activity,
+                         const engine::ParticleStore& p, const std::vector<std::int64_t>& run_index,
+                         const std::vector<double>& run_end, double time) {
+  constexpr std::int64_t kImageMax = std::int64_t{1} << 52;
+  constexpr auto kRunMax = static_cast<std::int64_t>(0x1p52);
+  auto finite = [](const engine::Vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  };
+  const double runs = activity.runs_since_start(time);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const engine::PeriodicImage& m = p.image[i];
+    if (std::abs(m.x) > kImageMax || std::abs(m.y) > kImageMax || std::abs(m.z) > kImageMax)
+      r.corrupt(fmt::format("particle {} has an image count out of range", i));
+    if (!finite(p.nonaffine_before_build[i]) || !finite(p.run_origin[i]))
+      r.corrupt(fmt::format("particle {} has a non-finite displacement or run origin", i));
+    const std::int64_t k = run_index[i];
+    if (k == engine::TumbleClock::kNoRun) continue;
+    if (k < -kRunMax || k > kRunMax || !std::isfinite(run_end[i]) ||
+        (activity.poisson() && (k < 0 || !(run_end[i] > runs - 1.0))))
+      r.corrupt(fmt::format("particle {} has a run-and-tumble clock out of range", i));
+  }
+}
+
 }  // namespace
+
+std::uint64_t checkpoint_physics_hash(const engine::Parameters& p, std::uint32_t version) {
+  // Version 1 knew neither active.clock nor active.zero_net_force (its configs parse with
+  // their defaults).
+  if (version == 1) return physics_hash(p, {"active.clock", "active.zero_net_force"});
+  return physics_hash(p);
+}
 
 void write_checkpoint(const std::filesystem::path& file, const engine::Simulation& sim,
                       const RunState& state) {
@@ -210,6 +242,17 @@ void write_checkpoint(const std::filesystem::path& file, const engine::Simulatio
     w.put_vector(p.id);
     w.put_vector(p.type);
     w.put_vector(p.active);
+    w.put_vector(p.image);
+    w.put_vector(p.nonaffine_before_build);
+    std::vector<std::int64_t> run_index(p.size());
+    std::vector<double> run_end(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      run_index[i] = p.tumble[i].index;
+      run_end[i] = p.tumble[i].run_end;
+    }
+    w.put_vector(run_index);
+    w.put_vector(run_end);
+    w.put_vector(p.run_origin);
     w.put_vector(sim.pairs().first());
     w.put_vector(sim.pairs().second());
     w.put_vector(sim.pairs().history());
@@ -228,7 +271,7 @@ void write_checkpoint(const std::filesystem::path& file, const engine::Simulatio
     auto append = [&](auto v) { header.append(reinterpret_cast<const char*>(&v), sizeof(v)); };
     append(kCheckpointVersion);
     append(kEndianMark);
-    append(physics_hash(sim.params()));
+    append(checkpoint_physics_hash(sim.params(), kCheckpointVersion));
     append(w.size());
     append(w.checksum());
     if (::pwrite(fd, header.data(), header.size(), 0) != static_cast<ssize_t>(header.size()))
@@ -264,10 +307,10 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   if (endian != kEndianMark)
     throw InputError(
         fmt::format("checkpoint '{}' was written on a machine of other endianness", file.string()));
-  if (version != kCheckpointVersion)
+  if (version < kOldestCheckpointVersion || version > kCheckpointVersion)
     throw InputError(
-        fmt::format("checkpoint '{}' has format version {}, this densa reads version {}",
-                    file.string(), version, kCheckpointVersion));
+        fmt::format("checkpoint '{}' has format version {}, this densa reads versions {} to {}",
+                    file.string(), version, kOldestCheckpointVersion, kCheckpointVersion));
   if (file_bytes - kHeaderBytes != size)
     throw InputError(fmt::format("checkpoint '{}' is truncated: {} payload bytes, header says {}",
                                  file.string(), file_bytes - kHeaderBytes, size));
@@ -292,7 +335,7 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   Reader r(in, size, file.string());
   LoadedCheckpoint out;
   out.params = parse_config(r.get_string(), file.string() + " (embedded config)", {});
-  if (physics_hash(out.params) != hash) r.corrupt("config hash mismatch");
+  if (checkpoint_physics_hash(out.params, version) != hash) r.corrupt("config hash mismatch");
   const double time = r.get<double>();
   const auto step = r.get<std::int64_t>();
   const double dt = r.get<double>();
@@ -315,10 +358,26 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   p.type = r.get_vector<std::int32_t>(nmax);
   p.active = r.get_vector<std::uint8_t>(nmax);
   const std::size_t n = p.position.size();
+  std::vector<std::int64_t> run_index;
+  std::vector<double> run_end;
+  if (version >= 2) {
+    p.image = r.get_vector<engine::PeriodicImage>(nmax);
+    p.nonaffine_before_build = r.get_vector<engine::Vec3>(nmax);
+    run_index = r.get_vector<std::int64_t>(nmax);
+    run_end = r.get_vector<double>(nmax);
+    p.run_origin = r.get_vector<engine::Vec3>(nmax);
+  } else {
+    p.image.assign(n, engine::PeriodicImage{});
+    p.nonaffine_before_build.assign(n, engine::Vec3{});
+    run_index.assign(n, engine::TumbleClock::kNoRun);
+    run_end.assign(n, 0.0);
+    p.run_origin.assign(n, engine::Vec3{});
+  }
   for (std::size_t s :
        {p.velocity.size(), p.omega.size(), p.force.size(), p.torque.size(), p.displacement.size(),
         p.external_force.size(), p.radius.size(), p.mass.size(), p.inertia.size(), p.id.size(),
-        p.type.size(), p.active.size()})
+        p.type.size(), p.active.size(), p.image.size(), p.nonaffine_before_build.size(),
+        run_index.size(), run_end.size(), p.run_origin.size()})
     if (s != n || n != nmax) r.corrupt("particle arrays of different lengths");
   const std::uint64_t pmax = 64 * nmax + 64;
   auto pi = r.get_vector<std::uint32_t>(pmax);
@@ -365,6 +424,15 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
       r.corrupt("clock out of range for active.persistence and active.start_strain");
   }
   check_restored_state(r, out.params, p, length, dt);
+  {
+    const engine::Activity activity(out.params.active,
+                                    static_cast<std::uint64_t>(out.params.system.seed),
+                                    out.params.shear.rate);
+    check_restored_runs(r, activity, p, run_index, run_end, time);
+    p.tumble.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      p.tumble[i] = activity.restored_clock(p.id[i], run_index[i], run_end[i]);
+  }
 
   engine::Parameters prm = out.params;
   prm.run.dt = dt;

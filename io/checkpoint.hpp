@@ -1,8 +1,15 @@
 // checkpoint.bin (SPEC §3): everything needed to continue a run bitwise — every particle field
-// in its current order, the pair list with its contact history, the clock (time, step, Lees–
-// Edwards offset follows from the strain), the neighbour-build bookkeeping, the analysis
-// accumulators and the config as run. The random streams are counter-based (engine/
-// counter_rng.hpp): their whole state is the seed (in the config) and the clock.
+// in its current order (with the unwrapping's image counts, the non-affine displacement and the
+// run-and-tumble clocks: each run's index, the Poisson clock's end of the run, the run's
+// origin), the pair list with its contact history, the clock (time, step, Lees–Edwards offset
+// follows from the strain), the neighbour-build bookkeeping, the analysis accumulators and the
+// config as run. The random streams are counter-based (engine/counter_rng.hpp): their whole
+// state is the seed (in the config) and the clock.
+//
+// Format version 2. A version 1 file (no unwrapping, no clocks, no active.clock or
+// active.zero_net_force keys) is read too: its run continues bitwise, its unwrapped positions
+// and non-affine displacements count from the resume, and its clocks start afresh (a run's
+// swim-stress origin is where the particle was at the resume until its next tumble).
 //
 // Layout: header {magic "DENSACKP", u32 format version, u32 endianness mark 0x01020304,
 // u64 physics hash, u64 payload bytes, u64 FNV-1a of the payload} then the payload.
@@ -20,7 +27,13 @@
 
 namespace densa::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;
+// The oldest format version read.
+inline constexpr std::uint32_t kOldestCheckpointVersion = 1;
+
+// The physics hash of the header of a checkpoint of format `version` (io/config.hpp's
+// physics_hash without the keys that version did not know).
+std::uint64_t checkpoint_physics_hash(const engine::Parameters& p, std::uint32_t version);
 
 // Bookkeeping of the run loop that must survive a restart.
 struct RunState {

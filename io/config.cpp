@@ -71,6 +71,9 @@ const std::vector<Key>& keys() {
       {"active", "start_strain", Kind::real,
        [](Parameters& p) -> void* { return &p.active.start_strain; }},
       {"active", "phase", Kind::string, [](Parameters& p) -> void* { return &p.active.phase; }},
+      {"active", "clock", Kind::string, [](Parameters& p) -> void* { return &p.active.clock; }},
+      {"active", "zero_net_force", Kind::boolean,
+       [](Parameters& p) -> void* { return &p.active.zero_net_force; }},
       {"run", "dt", Kind::real, [](Parameters& p) -> void* { return &p.run.dt; }},
       {"run", "threads", Kind::integer, [](Parameters& p) -> void* { return &p.run.threads; }},
       {"run", "skin", Kind::real, [](Parameters& p) -> void* { return &p.run.skin; }},
@@ -368,13 +371,17 @@ std::string config_to_toml(const Parameters& p) {
   return out;
 }
 
-std::uint64_t physics_hash(const Parameters& p) {
+std::uint64_t physics_hash(const Parameters& p, const std::vector<std::string>& leave_out) {
   nlohmann::json j = config_to_json(p);
   j.erase("output");
   j["run"].erase("threads");
   j["run"].erase("prefetch");
   j["shear"].erase("strain");
   j["analysis"].erase("steady_start");
+  for (const std::string& key : leave_out) {
+    const auto dot = key.find('.');
+    j[key.substr(0, dot)].erase(key.substr(dot + 1));
+  }
   return fnv1a(j.dump());
 }
 

@@ -36,8 +36,10 @@ std::uint64_t fnv1a_update(std::uint64_t h, const char* bytes, std::size_t n);
 std::uint64_t fnv1a(const std::string& bytes);
 
 // Hash of the keys that define the physics (everything but output.*, run.threads and
-// shear.strain): a checkpoint is only resumed with the same physics.
-std::uint64_t physics_hash(const engine::Parameters& p);
+// shear.strain): a checkpoint is only resumed with the same physics. `leave_out` ("section.key")
+// hashes as a version of densa without those keys did.
+std::uint64_t physics_hash(const engine::Parameters& p,
+                           const std::vector<std::string>& leave_out = {});
 
 // All keys "section.key" with their default value rendered as TOML (for docs and --help).
 std::vector<std::pair<std::string, std::string>> config_keys();

@@ -23,6 +23,8 @@ Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
   out.position.resize(n);
   out.velocity.resize(n);
   out.nonaffine_velocity.resize(n);
+  out.unwrapped.resize(n);
+  out.nonaffine_displacement.resize(n);
   out.omega.resize(n);
   out.force.resize(n);
   out.torque.resize(n);
@@ -35,17 +37,21 @@ Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
   const double rate = sim.params().shear.rate;
   const auto& act = sim.activity();
   const bool on = act.on_at(sim.time());
+  const double runs = act.runs_since_start(sim.time());
   for (std::size_t i = 0; i < n; ++i) {
     out.position[i] = arr(p.position[i]);
     out.velocity[i] = arr(p.velocity[i]);
     engine::Vec3 na = p.velocity[i];
     na.x -= rate * p.position[i].y;
     out.nonaffine_velocity[i] = arr(na);
+    out.unwrapped[i] = arr(sim.box().unwrap(p.position[i], p.image[i]));
+    out.nonaffine_displacement[i] = arr(p.nonaffine_before_build[i] + p.displacement[i]);
     out.omega[i] = arr(p.omega[i]);
     out.force[i] = arr(p.force[i]);
     out.torque[i] = arr(p.torque[i]);
-    out.active_direction[i] =
-        (on && p.active[i]) ? arr(act.direction(p.id[i], sim.time())) : Vec3d{0.0, 0.0, 0.0};
+    out.active_direction[i] = (on && p.active[i])
+                                  ? arr(act.direction_at(p.id[i], runs, p.tumble[i]))
+                                  : Vec3d{0.0, 0.0, 0.0};
     out.radius[i] = p.radius[i];
     out.id[i] = p.id[i];
     out.type[i] = p.type[i];

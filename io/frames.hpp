@@ -20,7 +20,9 @@ struct BoxFrame {
 struct ParticleFrame {
   std::vector<Vec3d> position;
   std::vector<Vec3d> velocity;
-  std::vector<Vec3d> nonaffine_velocity;  // u_i - gamma_dot y_i x
+  std::vector<Vec3d> nonaffine_velocity;      // u_i - gamma_dot y_i x
+  std::vector<Vec3d> unwrapped;               // position in the unbounded sheared space
+  std::vector<Vec3d> nonaffine_displacement;  // integral of (u_i - gamma_dot y_i x) dt from t = 0
   std::vector<Vec3d> omega;
   std::vector<Vec3d> force;             // total force at the last step
   std::vector<Vec3d> torque;            // total torque at the last step

@@ -12,6 +12,8 @@ void write_particles_vtu(const Frame& frame, const std::filesystem::path& file) 
   const std::size_t n = p.size();
   vtu::check_size(p.velocity.size(), n, "particles.velocity");
   vtu::check_size(p.nonaffine_velocity.size(), n, "particles.nonaffine_velocity");
+  vtu::check_size(p.unwrapped.size(), n, "particles.unwrapped");
+  vtu::check_size(p.nonaffine_displacement.size(), n, "particles.nonaffine_displacement");
   vtu::check_size(p.omega.size(), n, "particles.omega");
   vtu::check_size(p.force.size(), n, "particles.force");
   vtu::check_size(p.torque.size(), n, "particles.torque");
@@ -36,6 +38,8 @@ void write_particles_vtu(const Frame& frame, const std::filesystem::path& file) 
   vtu::add_array(data, "diameter", diameter);
   vtu::add_array(data, "velocity", p.velocity);
   vtu::add_array(data, "nonaffine_velocity", p.nonaffine_velocity);
+  vtu::add_array(data, "unwrapped", p.unwrapped);
+  vtu::add_array(data, "nonaffine_displacement", p.nonaffine_displacement);
   vtu::add_array(data, "omega", p.omega);
   vtu::add_array(data, "force", p.force);
   vtu::add_array(data, "torque", p.torque);

@@ -71,35 +71,52 @@ TEST(Activity, DirectionChangesExactlyAtTumbleTimes) {
 }
 
 // The force loop's per-particle clock (engine/tumble_clock.hpp) gives bitwise the direction of
-// the stateless formula at every step, also after the store is sorted and the clocks move with
-// their particles.
+// the stateless formula at every step, for both clocks, also after the store is sorted and the
+// clocks move with their particles; direction_at() gives it without moving the clock, and a
+// tumble, and only a tumble, sets the run's origin.
 TEST(Activity, TumbleClocksInTheStoreGiveTheStatelessDirections) {
-  engine::ActiveParams a;
-  a.fraction = 1;
-  a.force = 1;
-  a.persistence = 0.3;
-  engine::Activity act(a, 5, 0.0);
-  engine::ParticleStore store;
-  store.resize(40);
-  for (std::size_t k = 0; k < store.size(); ++k) store.id[k] = static_cast<std::int64_t>(k);
-  std::vector<std::uint32_t> reverse(store.size());
-  for (std::size_t k = 0; k < reverse.size(); ++k)
-    reverse[k] = static_cast<std::uint32_t>(reverse.size() - 1 - k);
-  int changes = 0;
-  for (int step = 0; step <= 400; ++step) {
-    const double t = 0.005 * step;
-    if (step == 200) store.permute(reverse);
-    for (std::size_t k = 0; k < store.size(); ++k) {
-      const std::int64_t before = store.tumble[k].index;
-      const Vec3 e = act.run_direction(store.id[k], act.runs_since_start(t), store.tumble[k]);
-      const Vec3 ref = act.direction(store.id[k], t);
-      ASSERT_EQ(e.x, ref.x);
-      ASSERT_EQ(e.y, ref.y);
-      ASSERT_EQ(e.z, ref.z);
-      changes += step > 0 && store.tumble[k].index != before;
+  for (const char* clock : {"fixed", "poisson"}) {
+    SCOPED_TRACE(clock);
+    engine::ActiveParams a;
+    a.fraction = 1;
+    a.force = 1;
+    a.persistence = 0.3;
+    a.clock = clock;
+    engine::Activity act(a, 5, 0.0);
+    engine::ParticleStore store;
+    store.resize(40);
+    for (std::size_t k = 0; k < store.size(); ++k) store.id[k] = static_cast<std::int64_t>(k);
+    std::vector<std::uint32_t> reverse(store.size());
+    for (std::size_t k = 0; k < reverse.size(); ++k)
+      reverse[k] = static_cast<std::uint32_t>(reverse.size() - 1 - k);
+    int changes = 0;
+    for (int step = 0; step <= 400; ++step) {
+      const double t = 0.005 * step;
+      const double runs = act.runs_since_start(t);
+      if (step == 200) store.permute(reverse);
+      for (std::size_t k = 0; k < store.size(); ++k) {
+        const std::int64_t before = store.tumble[k].index;
+        const Vec3 peek = act.direction_at(store.id[k], runs, store.tumble[k]);
+        ASSERT_EQ(store.tumble[k].index, before);
+        const Vec3 origin_before = store.run_origin[k];
+        const Vec3 here{t, static_cast<double>(store.id[k]), 1.0};
+        const Vec3 e = act.run_direction(store.id[k], runs, store.tumble[k], store.run_origin[k],
+                                         [&] { return here; });
+        const Vec3 ref = act.direction(store.id[k], t);
+        ASSERT_EQ(e.x, ref.x);
+        ASSERT_EQ(e.y, ref.y);
+        ASSERT_EQ(e.z, ref.z);
+        ASSERT_EQ(peek.x, ref.x);
+        ASSERT_EQ(peek.y, ref.y);
+        ASSERT_EQ(peek.z, ref.z);
+        ASSERT_EQ(store.tumble[k].index, act.tumble_index(store.id[k], t));
+        const bool tumbled = store.tumble[k].index != before;
+        ASSERT_EQ(norm(store.run_origin[k] - (tumbled ? here : origin_before)), 0.0);
+        changes += step > 0 && tumbled;
+      }
     }
+    EXPECT_GT(changes, 40 * 5);  // about 2 / 0.3 tumbles per particle
   }
-  EXPECT_GT(changes, 40 * 5);  // about 2 / 0.3 tumbles per particle
 }
 
 std::vector<testing_support::Sphere> dilute_lattice(int per_side, double spacing) {

@@ -185,7 +185,9 @@ std::string as_the_fuzzer_ran_it(const std::string& input) {
   if (len <= size - 8) {
     try {
       const auto p = io::parse_config(file.substr(kHeader + 8, len), "embedded", {});
-      const std::uint64_t hash = io::physics_hash(p);
+      std::uint32_t version = 0;
+      std::memcpy(&version, file.data() + 8, 4);
+      const std::uint64_t hash = io::checkpoint_physics_hash(p, version);
       std::memcpy(file.data() + 16, &hash, 8);
     } catch (const InputError&) {
     }

@@ -124,9 +124,13 @@ TEST(VtkOutput, ParticlesRoundTripThroughVtkReader) {
     EXPECT_EQ(point(*grid, k), f.particles.position[static_cast<std::size_t>(k)]);
   }
   vtkPointData* pd = grid->GetPointData();
-  const std::vector<std::string> expected_names = {
-      "id",    "type",  "radius", "diameter",         "velocity", "nonaffine_velocity",
-      "omega", "force", "torque", "active_direction", "active",   "coordination"};
+  const std::vector<std::string> expected_names = {"id",        "type",
+                                                   "radius",    "diameter",
+                                                   "velocity",  "nonaffine_velocity",
+                                                   "unwrapped", "nonaffine_displacement",
+                                                   "omega",     "force",
+                                                   "torque",    "active_direction",
+                                                   "active",    "coordination"};
   EXPECT_EQ(array_names(pd), expected_names);
 
   const auto& p = f.particles;
@@ -138,6 +142,8 @@ TEST(VtkOutput, ParticlesRoundTripThroughVtkReader) {
   expect_scalar_array(pd, "diameter", VTK_DOUBLE, diameter);
   expect_vec3_array(pd, "velocity", p.velocity);
   expect_vec3_array(pd, "nonaffine_velocity", p.nonaffine_velocity);
+  expect_vec3_array(pd, "unwrapped", p.unwrapped);
+  expect_vec3_array(pd, "nonaffine_displacement", p.nonaffine_displacement);
   expect_vec3_array(pd, "omega", p.omega);
   expect_vec3_array(pd, "force", p.force);
   expect_vec3_array(pd, "torque", p.torque);

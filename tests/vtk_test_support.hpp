@@ -59,6 +59,8 @@ inline Frame test_frame() {
     const double x = static_cast<double>(k);
     p.velocity.push_back({x, 0.5 * x, -x});
     p.nonaffine_velocity.push_back({0.1 * x, 0.2, 0.3});
+    p.unwrapped.push_back({p.position[k][0] + 20.0 * x, p.position[k][1] - 10.0, p.position[k][2]});
+    p.nonaffine_displacement.push_back({0.5 * x, -0.25, 0.125 * x});
     p.omega.push_back({0.0, 0.0, -0.5 * x});
     p.force.push_back({1e-3 * x, -2.0, 3.5});
     p.torque.push_back({0.0, x * x, 0.0});

@@ -253,6 +253,9 @@ TEST_P(FreeSwimmers, SwimPressureMatchesTheRunAndTumbleResultWithInertia) {
   const double swim_theory = n * kForce * kV0 * run_displacement_theory(poisson()) / 3.0;
   const double kinetic_theory = n * m.mass * kV0 * kV0 * mean_square_speed_theory(poisson()) / 3.0;
   EXPECT_NEAR(swim.mean, swim_theory, 4.0 * swim.err + 0.01 * swim_theory);
+  // A precise estimate: each run's displacement is bounded by its length, whatever the time and
+  // wherever the particle is (the virial of the positions from a fixed origin is not).
+  EXPECT_LT(swim.err, 0.02 * swim_theory);
   EXPECT_NEAR(kinetic.mean, kinetic_theory, 4.0 * kinetic.err + 0.01 * kinetic_theory);
   // Together, n zeta D, as without inertia (Pi_swim = n zeta U0^2 tau_R / 6 for the fixed clock,
   // twice that for the Poisson clock); inertia takes a third or more from the swim pressure.

@@ -6,7 +6,6 @@
 #pragma once
 
 #include <cmath>
-#include <cstdint>
 
 #include "engine/vec3.hpp"
 
@@ -14,8 +13,10 @@ namespace densa::engine {
 
 // How many box lengths a particle's wrapping has moved it by, per axis, since its unwrapped
 // position was its position: LeesEdwardsBox::wrap() counts, LeesEdwardsBox::unwrap() adds back.
+// Whole numbers, held as doubles (exact below 2^53; no count, however absurd the motion that
+// made it, overflows).
 struct PeriodicImage {
-  std::int64_t x = 0, y = 0, z = 0;
+  double x = 0.0, y = 0.0, z = 0.0;
 };
 
 struct PairImage {
@@ -39,7 +40,7 @@ class LeesEdwardsBox {
     const double shift = strain * length_;
     offset_ = std::fmod(shift, length_);
     if (offset_ < 0) offset_ += length_;
-    offset_turns_ = static_cast<std::int64_t>(std::nearbyint((shift - offset_) * inv_length_));
+    offset_turns_ = std::nearbyint((shift - offset_) * inv_length_);
   }
 
   // Minimum-image separation r_i - r_j across periodic and Lees–Edwards boundaries.
@@ -75,13 +76,12 @@ class LeesEdwardsBox {
       const double ny = into_box(r.y);
       r.x -= ny * offset_;
       u.x -= ny * shear_rate_ * length_;
-      const auto n = static_cast<std::int64_t>(ny);
-      image.y += n;
+      image.y += ny;
       // The x shift of the image above is offset = strain L - turns L: its turns are x images.
-      image.x -= n * offset_turns_;
+      image.x -= ny * offset_turns_;
     }
-    if (r.x >= length_ || r.x < 0.0) image.x += static_cast<std::int64_t>(into_box(r.x));
-    if (r.z >= length_ || r.z < 0.0) image.z += static_cast<std::int64_t>(into_box(r.z));
+    if (r.x >= length_ || r.x < 0.0) image.x += into_box(r.x);
+    if (r.z >= length_ || r.z < 0.0) image.z += into_box(r.z);
   }
 
   // The unwrapped position of a particle at r whose wrapping counted `image`: where it is in
@@ -89,10 +89,9 @@ class LeesEdwardsBox {
   // (docs/model.md, "Unwrapped positions"). Continuous in time, moving with the particle's
   // own velocity u + k_y rate L x (the velocity u stored is its image's in [0, L)^3).
   Vec3 unwrap(const Vec3& r, const PeriodicImage& image) const {
-    const std::int64_t x_images = image.x + image.y * offset_turns_;
-    return {r.x + static_cast<double>(x_images) * length_ + static_cast<double>(image.y) * offset_,
-            r.y + static_cast<double>(image.y) * length_,
-            r.z + static_cast<double>(image.z) * length_};
+    const double x_images = image.x + image.y * offset_turns_;  // whole: exact
+    return {r.x + x_images * length_ + image.y * offset_, r.y + image.y * length_,
+            r.z + image.z * length_};
   }
 
   // Background flow U(r) = rate * y x, vorticity Omega = -rate/2 z (SPEC §1).
@@ -104,7 +103,7 @@ class LeesEdwardsBox {
   double inv_length_ = 1.0;
   double shear_rate_ = 0.0;
   double offset_ = 0.0;
-  std::int64_t offset_turns_ = 0;
+  double offset_turns_ = 0.0;  // a whole number
 
   // Moves c into [0, L) by a whole number n of lengths, c -= n L, and returns n. A c a rounding
   // error below a multiple of L (c - n L rounds to L) or above one (rounds below 0) ends on

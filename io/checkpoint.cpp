@@ -182,20 +182,28 @@ void check_restored_state(const Reader& r, const engine::Parameters& prm,
 void check_restored_runs(const Reader& r, const engine::Activity& activity,
                          const engine::ParticleStore& p, const std::vector<std::int64_t>& run_index,
                          const std::vector<double>& run_end, double time) {
-  constexpr std::int64_t kImageMax = std::int64_t{1} << 52;
   constexpr auto kRunMax = static_cast<std::int64_t>(0x1p52);
   auto finite = [](const engine::Vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
   };
+  auto count = [](double c) { return std::abs(c) <= 0x1p52 && std::nearbyint(c) == c; };
   const double runs = activity.runs_since_start(time);
+  // A Poisson clock adds up its runs from its last one: it must not be far behind (or, for an
+  // active particle once the activity is on, have none), else the next step would add up to
+  // 2^52 of them.
+  const bool poisson_on = activity.poisson() && activity.on_at(time);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const engine::PeriodicImage& m = p.image[i];
-    if (std::abs(m.x) > kImageMax || std::abs(m.y) > kImageMax || std::abs(m.z) > kImageMax)
+    if (!count(m.x) || !count(m.y) || !count(m.z))
       r.corrupt(fmt::format("particle {} has an image count out of range", i));
     if (!finite(p.nonaffine_before_build[i]) || !finite(p.run_origin[i]))
       r.corrupt(fmt::format("particle {} has a non-finite displacement or run origin", i));
     const std::int64_t k = run_index[i];
-    if (k == engine::TumbleClock::kNoRun) continue;
+    if (k == engine::TumbleClock::kNoRun) {
+      if (poisson_on && p.active[i])
+        r.corrupt(fmt::format("active particle {} has no run-and-tumble clock", i));
+      continue;
+    }
     if (k < -kRunMax || k > kRunMax || !std::isfinite(run_end[i]) ||
         (activity.poisson() && (k < 0 || !(run_end[i] > runs - 1.0))))
       r.corrupt(fmt::format("particle {} has a run-and-tumble clock out of range", i));

@@ -93,7 +93,7 @@ TEST(UnwrappedPositions, WrappingKeepsTheUnwrappedPosition) {
     for (const Vec3& start : {Vec3{3, 10.05, 4}, Vec3{-0.1, -0.05, 10.2}, Vec3{25.5, 31.0, -12.0},
                               Vec3{9.99, -21.5, 0.5}}) {
       Vec3 r = start, u{0.1, 0.2, 0.3};
-      engine::PeriodicImage image{4, -1, 2};
+      engine::PeriodicImage image{4.0, -1.0, 2.0};
       engine::LeesEdwardsBox before = box;
       const Vec3 unwrapped = before.unwrap(r, image);
       box.wrap(r, u, image);
@@ -108,7 +108,7 @@ TEST(UnwrappedPositions, WrappingKeepsTheUnwrappedPosition) {
       engine::LeesEdwardsBox later = box;
       later.set_strain(strain + 0.01);
       const Vec3 moved = later.unwrap(r, image) - box.unwrap(r, image);
-      EXPECT_NEAR(moved.x, static_cast<double>(image.y) * 0.01 * L, 1e-9);
+      EXPECT_NEAR(moved.x, image.y * 0.01 * L, 1e-9);
       EXPECT_EQ(moved.y, 0.0);
       EXPECT_EQ(moved.z, 0.0);
     }
@@ -119,22 +119,22 @@ TEST(UnwrappedPositions, MoveWithTheirParticlesWhenTheStoreIsSorted) {
   engine::ParticleStore store;
   store.resize(5);
   for (std::size_t k = 0; k < 5; ++k) {
-    const auto x = static_cast<std::int64_t>(k);
-    store.id[k] = x;
+    const auto x = static_cast<double>(k);
+    store.id[k] = static_cast<std::int64_t>(k);
     store.image[k] = {x, 10 * x, 100 * x};
-    store.nonaffine_before_build[k] = {static_cast<double>(x), 0.0, 0.0};
-    store.run_origin[k] = {0.0, static_cast<double>(x), 0.0};
-    store.tumble[k].index = 7 * x;
+    store.nonaffine_before_build[k] = {x, 0.0, 0.0};
+    store.run_origin[k] = {0.0, x, 0.0};
+    store.tumble[k].index = 7 * store.id[k];
   }
   store.permute({3, 0, 4, 1, 2});
   for (std::size_t k = 0; k < 5; ++k) {
-    const std::int64_t x = store.id[k];
+    const auto x = static_cast<double>(store.id[k]);
     EXPECT_EQ(store.image[k].x, x);
     EXPECT_EQ(store.image[k].y, 10 * x);
     EXPECT_EQ(store.image[k].z, 100 * x);
-    EXPECT_EQ(store.nonaffine_before_build[k].x, static_cast<double>(x));
-    EXPECT_EQ(store.run_origin[k].y, static_cast<double>(x));
-    EXPECT_EQ(store.tumble[k].index, 7 * x);
+    EXPECT_EQ(store.nonaffine_before_build[k].x, x);
+    EXPECT_EQ(store.run_origin[k].y, x);
+    EXPECT_EQ(store.tumble[k].index, 7 * store.id[k]);
   }
 }
 

@@ -101,5 +101,18 @@ TEST_F(CheckpointFormat2, NumbersTheEngineCannotGoOnFromAreRefused) {
                  "has no run-and-tumble clock");
 }
 
+// The checkpoint fuzzer's format-2 seed (docs/reliability.md): a flag byte, then a good file.
+TEST(CheckpointFormat2Seed, TheFuzzersSeedLoadsAndSteps) {
+  testing_support::ScratchDir dir("densa_ckpt2_seed_");
+  const std::string seed =
+      slurp(fs::path(DENSA_SOURCE_DIR) / "fuzz/corpus/checkpoint/active_poisson_n30_format2.bin");
+  ASSERT_GT(seed.size(), kHeader + 1);
+  std::ofstream(dir.path / "seed.bin", std::ios::binary) << seed.substr(1);
+  auto loaded = io::read_checkpoint(dir.path / "seed.bin");
+  EXPECT_EQ(loaded.params.active.clock, "poisson");
+  EXPECT_TRUE(loaded.params.active.zero_net_force);
+  EXPECT_NO_THROW(loaded.sim->step());
+}
+
 }  // namespace
 }  // namespace densa

@@ -20,7 +20,6 @@ int use_threads(int requested) {
   return omp_get_max_threads();
 }
 
-namespace {
 void validate_output(const engine::Parameters& p) {
   const std::pair<const char*, double> cadences[] = {
       {"output.thermo_every", p.output.thermo_every},
@@ -38,7 +37,6 @@ void validate_output(const engine::Parameters& p) {
     throw InputError("analysis.correlation_bins must be in [1, 100000]");
   if (p.output.dir.empty()) throw InputError("output.dir must not be empty");
 }
-}  // namespace
 
 int run_command(const RunArgs& args, const RenderHook& render) {
   engine::Parameters p = io::load_config(args.config, args.overrides);

@@ -27,6 +27,10 @@ struct ResumeArgs {
 int run_command(const RunArgs& args, const RenderHook& render);
 int resume_command(const ResumeArgs& args, const RenderHook& render);
 
+// The checks of the output and analysis keys that `densa run` makes before anything is written
+// (InputError naming the key); Simulation::validate checks the rest.
+void validate_output(const engine::Parameters& p);
+
 // Sets the OpenMP thread count (0: keep the default) and returns the count in use.
 int use_threads(int requested);
 

@@ -4,6 +4,7 @@
 
 #include "app/analyze_command.hpp"
 #include "app/bench_command.hpp"
+#include "app/sweep_commands.hpp"
 
 #include "render/offscreen_renderer.hpp"
 #include "render/render_command.hpp"
@@ -28,6 +29,7 @@ void register_extra_commands(CLI::App& app, int& exit_code) {
   render::register_render_command(app, exit_code);
   register_bench_command(app, exit_code);
   register_analyze_command(app, exit_code);
+  register_sweep_commands(app, exit_code);
 }
 
 }  // namespace densa::app

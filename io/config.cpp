@@ -287,6 +287,21 @@ void apply_override(Parameters& p, const std::string& assignment) {
   assign(p, *k, *t.get("v"), fmt::format("--set {}.{}", section, name));
 }
 
+void apply_value(Parameters& p, const std::string& key, const std::string& toml_value,
+                 const std::string& where) {
+  const auto dot = key.find('.');
+  const Key* k =
+      dot == std::string::npos ? nullptr : find_key(key.substr(0, dot), key.substr(dot + 1));
+  if (!k) throw InputError(fmt::format("{}: unknown key '{}'", where, key));
+  toml::table t;
+  try {
+    t = toml::parse("v = " + toml_value);
+  } catch (const toml::parse_error&) {
+    throw InputError(fmt::format("{}: key '{}': '{}' is not a TOML value", where, key, toml_value));
+  }
+  assign(p, *k, *t.get("v"), where);
+}
+
 Parameters parse_config(const std::string& text, const std::string& origin,
                         const std::vector<std::string>& overrides) {
   Parameters p;

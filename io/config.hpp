@@ -25,6 +25,11 @@ bool is_valid_utf8(const std::string& s);
 // Apply one "section.key=value" override.
 void apply_override(engine::Parameters& p, const std::string& assignment);
 
+// Set key "section.key" to `toml_value` (a TOML value's text, e.g. "0.56", "[1.0, 1.4]",
+// "\"random\""); errors (unknown key, wrong type) are InputErrors that begin with `where`.
+void apply_value(engine::Parameters& p, const std::string& key, const std::string& toml_value,
+                 const std::string& where);
+
 // The config as run, as nested JSON (section -> key -> value) and as TOML text.
 nlohmann::json config_to_json(const engine::Parameters& p);
 std::string config_to_toml(const engine::Parameters& p);

@@ -8,6 +8,7 @@ packages=(
   zlib1g-dev libvtk9-dev libosmesa6-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   clang libclang-rt-14-dev python3
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do

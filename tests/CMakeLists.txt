@@ -23,3 +23,19 @@ if(DENSA_TASKSET)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/compare_builds_test.sh
                    ${PROJECT_SOURCE_DIR}/bench/compare_builds.sh $<TARGET_FILE:densa>)
 endif()
+
+# A sweep through a real one-node SLURM (tests/slurm/, docs/sweeps.md): ctest starts munge,
+# slurmctld and slurmd before the test and stops them after it (fixtures); without the SLURM
+# packages or root the test is skipped.
+set(DENSA_SLURM_STATE ${CMAKE_CURRENT_BINARY_DIR}/slurm-state)
+add_test(NAME SlurmCluster.Start
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/start_cluster.sh ${DENSA_SLURM_STATE})
+add_test(NAME SlurmCluster.Stop
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/stop_cluster.sh ${DENSA_SLURM_STATE})
+add_test(NAME SlurmSweep.StoppedTaskIsRequeuedAndTheTableEqualsTheLocalSweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/sweep_on_slurm_test.sh $<TARGET_FILE:densa>
+                 ${CMAKE_CURRENT_BINARY_DIR}/slurm-sweep)
+set_tests_properties(SlurmCluster.Start PROPERTIES FIXTURES_SETUP slurm_cluster)
+set_tests_properties(SlurmCluster.Stop PROPERTIES FIXTURES_CLEANUP slurm_cluster)
+set_tests_properties(SlurmSweep.StoppedTaskIsRequeuedAndTheTableEqualsTheLocalSweep PROPERTIES
+                     FIXTURES_REQUIRED slurm_cluster SKIP_RETURN_CODE 77 TIMEOUT 600)

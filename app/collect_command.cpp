@@ -106,9 +106,7 @@ std::string collect_table(const std::string& dir_name, bool by_state) {
       row.varied.push_back(
           r.contains("values") && r["values"].contains(k) ? value_text(r["values"][k]) : "");
     const fs::path d = dir / row.dir;
-    row.status = fs::is_directory(d) ? inspect_run(d)
-                                     : RunStatus{RunState::not_started, {}, "", false, false, kNaN};
-    if (!fs::is_directory(d)) row.status.strain = kNaN;
+    if (fs::is_directory(d)) row.status = inspect_run(d);
     if (const auto s = read_summary(d / "summary.json")) {
       if (s->contains("steady") && (*s)["steady"].is_object())
         for (const auto& [q, v] : (*s)["steady"].items()) {

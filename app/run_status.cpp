@@ -102,6 +102,7 @@ RunStatus inspect_run(const fs::path& dir) {
     const std::string host = lock->value("host", std::string());
     if ((host.empty() || host == this_host()) ? process_alive(pid) : pid > 0) {
       s.state = RunState::running;
+      s.other_host = !host.empty() && host != this_host();
       s.detail = fmt::format("pid {} on {}", pid, host.empty() ? this_host() : host);
       return s;
     }

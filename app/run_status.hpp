@@ -10,6 +10,7 @@
 #pragma once
 
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -26,7 +27,8 @@ struct RunStatus {
   std::string detail;            // failed: the reason; running: the lock's holder
   bool checkpoint = false;       // DIR/checkpoint.bin exists
   bool outputs = false;          // any output of a run exists (densa run would need --overwrite)
-  double strain = 0.0;           // last strain in thermo.csv (NaN: no row)
+  bool other_host = false;       // running: the lock's holder is on another host
+  double strain = std::numeric_limits<double>::quiet_NaN();  // last strain in thermo.csv
 };
 
 RunStatus inspect_run(const std::filesystem::path& dir);

@@ -143,22 +143,34 @@ fs::path default_out(const SweepSpec& spec) { return spec.file.parent_path() / s
 // The local pool: J children at a time, a progress line on a terminal, plain lines otherwise.
 class Pool {
  public:
-  Pool(const SweepSpec& spec, fs::path dir, int jobs, int threads)
+  Pool(const SweepSpec& spec, fs::path dir, int jobs, int threads, bool retry_failed)
       : spec_(spec),
         dir_(std::move(dir)),
         jobs_(jobs),
         threads_(threads),
+        retry_failed_(retry_failed),
         tty_(::isatty(STDOUT_FILENO) != 0) {}
 
-  // Returns the sweep's exit code.
-  int run(std::deque<Planned> queue, int failed_before) {
+  // Runs `queue`; the runs of `held` (their lock held by another live process on this host, such
+  // as a run of a sweep killed a moment ago still writing its checkpoint) once their lock is
+  // free. Returns the sweep's exit code.
+  int run(std::deque<Planned> queue, std::vector<Planned> held, int failed_before) {
     StopSignals signals;
-    total_ = queue.size();
+    total_ = queue.size() + held.size();
     queued_ = queue;
+    held_ = std::move(held);
+    for (const auto& h : held_)
+      say(fmt::format("waiting for {}: its directory is being written by {}", spec_.runs[h.run].dir,
+                      h.status.detail));
+    auto last_poll = Clock::now();
     const auto t0 = Clock::now();
     bool forwarded = false;
     auto last_draw = Clock::now() - std::chrono::seconds(10);
-    while (!queued_.empty() || !slots_.empty()) {
+    while (!queued_.empty() || !slots_.empty() || (!held_.empty() && !g_stop_signal)) {
+      if (!held_.empty() && Clock::now() - last_poll > std::chrono::seconds(1)) {
+        last_poll = Clock::now();
+        poll_held();
+      }
       while (!g_stop_signal && static_cast<int>(slots_.size()) < jobs_ && !queued_.empty()) {
         start(queued_.front());
         queued_.pop_front();
@@ -170,8 +182,9 @@ class Pool {
                         "checkpoint); {} not started",
                         static_cast<int>(g_stop_signal), slots_.size(), queued_.size()));
         for (const auto& s : slots_) ::kill(s.pid, SIGTERM);
-        stopped_ += queued_.size();
+        left_ += queued_.size() + held_.size();
         queued_.clear();
+        held_.clear();
       }
       int status = 0;
       const pid_t pid = ::waitpid(-1, &status, WNOHANG);
@@ -192,12 +205,12 @@ class Pool {
     if (tty_) std::cout << "\r\033[K";
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     std::cout << fmt::format(
-        "densa sweep: {} runs in {}: {} done, {} failed, {} interrupted; {} s wall, the sweep's "
-        "own CPU time {:.3f} s\n",
-        total_, dir_.string(), done_, failed_, stopped_, fmt::format("{:.1f}", wall),
-        cpu_seconds_self());
+        "densa sweep: {} runs in {}: {} done, {} failed, {} interrupted, {} not started; {:.1f} s "
+        "wall, the sweep's own CPU time {:.3f} s\n",
+        total_, dir_.string(), done_, failed_, stopped_, left_, wall, cpu_seconds_self());
     if (g_stop_signal) return 4;
-    return failed_ + failed_before > 0 ? 3 : 0;
+    if (failed_ + failed_before > 0) return 3;
+    return stopped_ > 0 ? 4 : 0;
   }
 
  private:
@@ -208,6 +221,26 @@ class Pool {
     double strain0;
     double strain_now;
   };
+
+  // The held runs whose lock is free go to the queue (or are counted, if they ended).
+  void poll_held() {
+    for (auto it = held_.begin(); it != held_.end();) {
+      const RunStatus s = inspect_run(dir_ / spec_.runs[it->run].dir);
+      if (s.state == RunState::running) {
+        ++it;
+        continue;
+      }
+      const RunAction act = plan_action(s, retry_failed_, false);
+      if (act == RunAction::skip_done) {
+        ++done_;
+      } else if (act == RunAction::skip_failed) {
+        ++failed_;
+      } else {
+        queued_.push_back({it->run, act, s});
+      }
+      it = held_.erase(it);
+    }
+  }
 
   void say(const std::string& line) {
     if (tty_) std::cout << "\r\033[K";
@@ -302,12 +335,14 @@ class Pool {
   const SweepSpec& spec_;
   fs::path dir_;
   int jobs_, threads_;
+  bool retry_failed_;
   bool tty_;
   std::size_t total_ = 0;
   std::size_t started_ = 0;
   int done_ = 0, failed_ = 0;
-  std::size_t stopped_ = 0;
+  std::size_t stopped_ = 0, left_ = 0;
   std::deque<Planned> queued_;
+  std::vector<Planned> held_;
   std::vector<Slot> slots_;
   double finished_strain_ = 0.0, finished_seconds_ = 0.0;
 };
@@ -362,6 +397,7 @@ int sweep_command(const SweepArgs& a) {
   std::set<std::string> queued;
   if (a.slurm && existed) queued = queued_runs(out);
   std::deque<Planned> todo;
+  std::vector<Planned> held;  // runs another process on this host is writing: waited for
   std::map<RunAction, int> count;
   for (std::size_t k = 0; k < spec.runs.size(); ++k) {
     const SweepRun& r = spec.runs[k];
@@ -374,6 +410,8 @@ int sweep_command(const SweepArgs& a) {
     ++count[act];
     if (act == RunAction::start || act == RunAction::start_over || act == RunAction::resume)
       todo.push_back({k, act, s});
+    else if (act == RunAction::skip_running && !a.slurm && !s.other_host)
+      held.push_back({k, act, s});
     if (a.dry_run && !a.slurm)
       std::cout << fmt::format("{:<32} {}{}\n", r.dir, action_name(act),
                                queued.count(r.dir) ? " (queued in SLURM)" : "");
@@ -449,12 +487,12 @@ int sweep_command(const SweepArgs& a) {
   SweepLock lock(out);
   io::write_text_file(out / "sweep.json", manifest.dump(2) + "\n");
   for (const auto& r : spec.runs) prepare_run_dir(r, out, false);
-  if (todo.empty()) {
+  if (todo.empty() && held.empty()) {
     std::cout << "densa sweep: nothing to run\n";
     return failed_before > 0 ? 3 : 0;
   }
-  Pool pool(spec, out, jobs, threads);
-  return pool.run(std::move(todo), failed_before);
+  Pool pool(spec, out, jobs, threads, a.retry_failed);
+  return pool.run(std::move(todo), std::move(held), failed_before);
 }
 
 namespace {

@@ -609,10 +609,11 @@ SweepSpec load_sweep(const fs::path& file_in) {
             text += fmt::format("{}{}", text.empty() ? "" : ", ", v.line);
           return text.empty() ? std::string("-") : text;
         };
-        throw InputError(fmt::format(
-            "{}: two runs would get the same directory '{}' (values from lines {} and lines {}); "
-            "give the state points different values",
-            file, run.dir, lines(other), lines(run)));
+        throw InputError(
+            fmt::format("{}: two runs would get the same directory '{}' (the state points at line "
+                        "{} and at line {}); "
+                        "give the state points different values",
+                        file, run.dir, lines(other), lines(run)));
       }
       spec.runs.push_back(std::move(run));
     }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/start_from.hpp"
 #include "engine/errors.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
@@ -52,7 +53,8 @@ int run_command(const RunArgs& args, const RenderHook& render) {
   const int threads = use_threads(static_cast<int>(p.run.threads));
   // Everything that can be refused is checked before the first file is written.
   RunContext ctx;
-  ctx.sim = std::make_unique<engine::Simulation>(p);
+  ctx.sim = args.from.empty() ? std::make_unique<engine::Simulation>(p)
+                              : simulation_from(p, args.from, p.output.dir);
   ctx.dir = p.output.dir;
   std::error_code ec;
   fs::create_directories(ctx.dir, ec);

@@ -16,6 +16,7 @@ struct RunArgs {
   std::string out;
   int threads = 0;
   bool force = false;
+  std::string from;  // a run directory or checkpoint to start from (app/start_from.hpp)
 };
 
 struct ResumeArgs {

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out, "output directory (overrides output.dir)");
   run_cmd->add_option("--threads", run.threads, "OpenMP threads (overrides run.threads)");
   run_cmd->add_flag("--force", run.force, "accept a time step beyond the stability limit");
+  run_cmd->add_option("--from", run.from,
+                      "start from a saved state: a run directory or checkpoint");
 
   densa::app::ResumeArgs resume;
   double resume_strain = -1.0;

@@ -141,9 +141,11 @@ RunStatus inspect_run(const fs::path& dir) {
   return s;
 }
 
-void record_exit(const fs::path& dir, int wait_status, const std::string& command) {
+void record_exit(const fs::path& dir, int wait_status, const std::string& command,
+                 double seconds) {
   nlohmann::json j;
   j["command"] = command;
+  j["seconds"] = seconds;
   if (WIFEXITED(wait_status)) j["code"] = WEXITSTATUS(wait_status);
   if (WIFSIGNALED(wait_status)) j["signal"] = WTERMSIG(wait_status);
   j["time"] = static_cast<long>(std::time(nullptr));

@@ -37,8 +37,10 @@ RunStatus inspect_run(const std::filesystem::path& dir);
 double last_thermo_strain(const std::filesystem::path& dir);
 
 // DIR/exit.json, written by whoever started the run once it ended: how the process ended
-// (`wait_status` as waitpid gives it) and with which command ("run", "resume").
-void record_exit(const std::filesystem::path& dir, int wait_status, const std::string& command);
+// (`wait_status` as waitpid gives it), with which command ("run", "resume") and after how many
+// seconds (wall clock, from fork to exit).
+void record_exit(const std::filesystem::path& dir, int wait_status, const std::string& command,
+                 double seconds);
 void clear_exit(const std::filesystem::path& dir);
 
 // A process id lives on this host (kill(pid, 0) succeeds or is refused for permission).

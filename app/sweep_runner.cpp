@@ -310,8 +310,8 @@ class Pool {
     slots_.erase(it);
     const SweepRun& r = spec_.runs[slot.plan.run];
     const fs::path d = dir_ / r.dir;
-    record_exit(d, status, slot.plan.action == RunAction::resume ? "resume" : "run");
     const double secs = std::chrono::duration<double>(Clock::now() - slot.t0).count();
+    record_exit(d, status, slot.plan.action == RunAction::resume ? "resume" : "run", secs);
     const RunStatus s = inspect_run(d);
     const double reached = std::isfinite(s.strain) ? s.strain : slot.strain_now;
     finished_strain_ += std::max(0.0, reached - slot.strain0);
@@ -533,6 +533,7 @@ int sweep_task_command(const SweepTaskArgs& a) {
   if (!fs::exists(d / "config.toml"))
     throw InputError(fmt::format("'{}' has no config.toml", d.string()));
   clear_exit(d);
+  const auto t0 = Clock::now();
   const pid_t pid = spawn_densa(child_args(a.run, from, act, a.threads), dir, d / "densa.log");
   int status = 0;
   bool forwarded = false;
@@ -548,7 +549,8 @@ int sweep_task_command(const SweepTaskArgs& a) {
     if (w == pid) break;
     if (w < 0 && errno != EINTR) return 2;
   }
-  record_exit(d, status, act == RunAction::resume ? "resume" : "run");
+  record_exit(d, status, act == RunAction::resume ? "resume" : "run",
+              std::chrono::duration<double>(Clock::now() - t0).count());
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   std::cout << fmt::format("densa sweep-task {}: {} ({})\n", a.run, exit_text(status),
                            run_state_name(inspect_run(d).state));

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/start_from.hpp"
 #include "engine/errors.hpp"
 #include "engine/simulation.hpp"
 #include "io/config.hpp"
@@ -474,6 +475,7 @@ SweepSpec load_sweep(const fs::path& file_in) {
   struct Point {
     Assignment values;
     fs::path from;
+    int from_line = 0;
   };
   std::vector<Point> points;
   if (!axes.empty()) {
@@ -504,7 +506,11 @@ SweepSpec load_sweep(const fs::path& file_in) {
     return fs::absolute(f, ec);
   };
   fs::path sweep_from;
-  if (const toml::node* f = sweep->get("from")) sweep_from = resolve_from(*f);
+  int sweep_from_line = 0;
+  if (const toml::node* f = sweep->get("from")) {
+    sweep_from = resolve_from(*f);
+    sweep_from_line = line_of(*f);
+  }
 
   // Explicit points.
   const auto point_tables = tables_at(*sweep, "point", file);
@@ -517,7 +523,10 @@ SweepSpec load_sweep(const fs::path& file_in) {
       p.values.push_back(single_value(e, file));
       note_varied(e.key, line_of(*e.node));
     }
-    if (const toml::node* f = t->get("from")) p.from = resolve_from(*f);
+    if (const toml::node* f = t->get("from")) {
+      p.from = resolve_from(*f);
+      p.from_line = line_of(*f);
+    }
     points.push_back(std::move(p));
   }
   if (points.empty()) points.push_back({});  // no grid: one state point, the base with the set
@@ -566,6 +575,7 @@ SweepSpec load_sweep(const fs::path& file_in) {
       SweepRun run;
       run.varied = values;
       run.from = point.from.empty() ? sweep_from : point.from;
+      const int from_line = point.from.empty() ? sweep_from_line : point.from_line;
       std::string name;
       for (const auto& v : values) {
         if (!name.empty()) name += '_';
@@ -592,6 +602,14 @@ SweepSpec load_sweep(const fs::path& file_in) {
               fmt::format("{} line {}: run '{}': {}", file, v->line, run.dir, e.what()));
         throw InputError(fmt::format("{} (base of {}): run '{}': {}", spec.base.string(), file,
                                      run.dir, e.what()));
+      }
+      if (!run.from.empty()) {
+        try {
+          check_start_from(p, run.from);
+        } catch (const InputError& e) {
+          throw InputError(
+              fmt::format("{} line {}: run '{}': {}", file, from_line, run.dir, e.what()));
+        }
       }
       run.config_toml = io::config_to_toml(p);
       // The child reads config.toml back: it must give the same parameters.

@@ -172,8 +172,9 @@ class Pool {
         poll_held();
       }
       while (!g_stop_signal && static_cast<int>(slots_.size()) < jobs_ && !queued_.empty()) {
-        start(queued_.front());
+        const Planned next = queued_.front();
         queued_.pop_front();
+        start(next);
       }
       if (g_stop_signal && !forwarded) {
         forwarded = true;

@@ -80,7 +80,7 @@ void ThermoWriter::write(const engine::ThermoSample& s) {
   const auto& cols = engine::thermo_columns();
   std::string line;
   for (std::size_t k = 0; k < cols.size(); ++k)
-    line += fmt::format("{}{:.10g}", k ? "," : "", engine::thermo_value(s, k));
+    line += fmt::format("{}{}", k ? "," : "", engine::thermo_value(s, k));
   out_ << line << '\n';
   out_.flush();
 }

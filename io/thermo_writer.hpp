@@ -1,5 +1,8 @@
-// thermo.csv: one header row, one row per thermo sample (pandas-readable). On resume the file
-// is truncated after the last row at or before the checkpoint strain, then appended.
+// thermo.csv: one header row, one row per thermo sample (pandas-readable), each number in its
+// shortest form that reads back to the same double: a resumed run reads its earlier rows back
+// for the steady-state statistics, which are then those of the run without interruption to the
+// bit. On resume the file is truncated after the last row at or before the checkpoint strain,
+// then appended.
 #pragma once
 
 #include <filesystem>

@@ -254,3 +254,48 @@ TEST(SweepCli, SlurmWithoutSbatchOrWithAFailingOneSubmitsNothing) {
 
 }  // namespace
 }  // namespace densa
+
+namespace densa {
+namespace {
+
+TEST(SweepCli, SecondSweepOnTheSameDirectoryIsRefusedAndAStaleLockTakenOver) {
+  SmallSweep s;
+  ASSERT_EQ(run_densa(s.args("--jobs 2")).code, 0);
+  const auto manifest = read_file(s.out / "sweep.json");
+  write_text(s.out / "sweep.lock",
+             nlohmann::json{{"pid", ::getppid()}, {"host", ""}, {"start", 0}}.dump());
+  auto r = run_densa(s.args());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("in use by another densa sweep"), std::string::npos) << r.output;
+  EXPECT_EQ(read_file(s.out / "sweep.json"), manifest);
+  write_text(s.out / "sweep.lock",
+             nlohmann::json{{"pid", 999999999}, {"host", ""}, {"start", 0}}.dump());
+  r = run_densa(s.args("--jobs 2"));
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("taking over the stale lock"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(s.out / "sweep.lock"));  // released at the end
+}
+
+TEST(SweepCli, SweepTaskRunsSkipsOrRefusesOneRun) {
+  SmallSweep s;
+  ASSERT_EQ(run_densa(s.args("--jobs 2")).code, 0);
+  const fs::path run = s.out / "phi0.5_s1";
+  const auto summary = read_file(run / "summary.json");
+  auto r = run_densa("sweep-task " + s.out.string() + " phi0.5_s1");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("phi0.5_s1: done"), std::string::npos) << r.output;
+  EXPECT_EQ(read_file(run / "summary.json"), summary);
+  // Interrupted (no summary): resumed to the same result, to the bit (the steady statistics
+  // from the rows read back from thermo.csv).
+  fs::remove(run / "summary.json");
+  r = run_densa("sweep-task " + s.out.string() + " phi0.5_s1");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("phi0.5_s1: resume (interrupted)"), std::string::npos) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(read_file(run / "summary.json"))["steady"],
+            nlohmann::json::parse(summary)["steady"]);
+  EXPECT_EQ(run_densa("sweep-task " + s.out.string() + " nosuchrun").code, 2);
+  EXPECT_EQ(run_densa("sweep-task " + s.d.path.string() + " phi0.5_s1").code, 2);
+}
+
+}  // namespace
+}  // namespace densa

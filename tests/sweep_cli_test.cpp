@@ -180,7 +180,8 @@ TEST(SweepCli, DirectoryHoldingAnotherSweepIsRefusedUnlessForced) {
   EXPECT_FALSE(fs::exists(other / "sweep.json"));
   // --force takes it over: the runs whose config changed start over (densa run --overwrite).
   if (!testing_support::densa_run_has_overwrite())
-    GTEST_SKIP() << "densa run has no --overwrite yet (the run-directory contract)";
+    GTEST_SKIP() << "this densa run has no --overwrite (the run-directory contract), which "
+                    "starting a run over needs";
   r = run_densa(s.args("--force --jobs 2"));
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("4 to start over"), std::string::npos) << r.output;

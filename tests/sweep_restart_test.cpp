@@ -91,7 +91,7 @@ TEST(SweepRestart, SweepKilledOutrightIsResumedToTheSameTable) {
   EXPECT_EQ(killed.at(2, "status"), "not started");
   if (needs_overwrite(out) && !testing_support::densa_run_has_overwrite())
     GTEST_SKIP() << "a run was killed before its first checkpoint and densa run has no "
-                    "--overwrite yet";
+                    "--overwrite";
   const auto r = run_densa(s.line(out, 2));
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("2 to resume"), std::string::npos) << r.output;
@@ -145,7 +145,7 @@ TEST(SweepRestart, SigtermStopsTheSweepWithExit4AndTheNextOneFinishesIt) {
   }
   if (needs_overwrite(out) && !testing_support::densa_run_has_overwrite())
     GTEST_SKIP() << "a run was stopped before its first checkpoint and densa run has no "
-                    "--overwrite yet";
+                    "--overwrite";
   const auto r = run_densa(s.line(out, 2));
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(run_densa("collect " + out.string()).output, reference);
@@ -173,7 +173,8 @@ TEST(SweepRestart, FailedRunIsRerunOnlyWithRetryFailed) {
   EXPECT_NE(r.output.find("1 failed (--retry-failed reruns them)"), std::string::npos) << r.output;
   EXPECT_EQ(read_file(failed / "densa.log"), log);  // not rerun
   if (!testing_support::densa_run_has_overwrite())
-    GTEST_SKIP() << "densa run has no --overwrite yet (the run-directory contract)";
+    GTEST_SKIP() << "this densa run has no --overwrite (the run-directory contract), which "
+                    "starting a run over needs";
   r = run_densa(s.line(out, 2) + " --retry-failed");
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("1 to start over"), std::string::npos) << r.output;

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/thread_count.hpp"
 #include "engine/errors.hpp"
 #include "engine/pair_forces.hpp"
 #include "engine/simulation.hpp"
@@ -261,6 +262,12 @@ void print_round_summary(const std::vector<std::string>& cases,
 }
 
 int run_bench(const BenchArgs& args) {
+  for (int t : args.threads) check_thread_count(t, 1, "--threads");  // before any packing
+  if (!args.threads.empty()) {
+    const std::string w = oversubscription_warning(
+        *std::max_element(args.threads.begin(), args.threads.end()), available_cpus());
+    if (!w.empty()) std::cerr << "densa bench: " << w << "\n";
+  }
   std::vector<engine::PrefetchMode> prefetch_modes;  // checked before any packing
   for (const auto& m : args.prefetch) prefetch_modes.push_back(engine::prefetch_mode_from(m));
   const std::vector<int> cpus = args.per_cpu ? allowed_cpus() : std::vector<int>{};
@@ -378,7 +385,7 @@ void register_bench_command(CLI::App& app, int& exit_code) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--per-cpu", args->per_cpu,
                 "run each 1-thread entry once on every CPU the process may use, pinned to it; "
-                "the summary gives each multi-thread entry's ratio to their sum");
+                "the summary gives each multi-thread entry's ratio to the mean of those");
   cmd->add_flag("--per-thread", args->per_thread,
                 "under each entry of several threads, a line per thread: its microseconds per "
                 "step in the drift, the pair pass and the particle pass, and its waits");

@@ -1,7 +1,13 @@
-// The subcommands of the `densa` program. Each returns the process exit code (SPEC §3):
-// 0 success, 2 bad input, 3 a run that failed physically.
+// The subcommands of the `densa` program. Each returns the process exit code (README "Exit
+// codes"): 0 success, 2 bad input, 3 a run that failed physically, 4 interrupted by SIGTERM or
+// SIGINT after writing a checkpoint.
+//
+// A run directory belongs to one run: `run` refuses one that holds a run's outputs
+// (io/run_directory.hpp) unless `overwrite`, which removes them first; `run` and `resume` hold
+// DIR/densa.lock while they write (io/run_lock.hpp).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,15 +20,16 @@ struct RunArgs {
   std::string config;
   std::vector<std::string> overrides;
   std::string out;
-  int threads = 0;
+  std::optional<std::int64_t> threads;  // --threads: overrides run.threads (0: OpenMP's default)
   bool force = false;
   std::string from;  // a run directory or checkpoint to start from (app/start_from.hpp)
+  bool overwrite = false;
 };
 
 struct ResumeArgs {
   std::string dir;
   std::optional<double> strain;
-  int threads = 0;
+  std::optional<std::int64_t> threads;  // --threads: overrides the run's run.threads
 };
 
 int run_command(const RunArgs& args, const RenderHook& render);
@@ -31,8 +38,5 @@ int resume_command(const ResumeArgs& args, const RenderHook& render);
 // The checks of the output and analysis keys that `densa run` makes before anything is written
 // (InputError naming the key); Simulation::validate checks the rest.
 void validate_output(const engine::Parameters& p);
-
-// Sets the OpenMP thread count (0: keep the default) and returns the count in use.
-int use_threads(int requested);
 
 }  // namespace densa::app

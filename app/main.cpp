@@ -1,5 +1,6 @@
 // densa — sheared dense suspensions of frictional, active spheres. The entry point only parses
-// the command line and maps errors to exit codes (SPEC §3); the work is in app/commands.cpp.
+// the command line and maps errors to exit codes (README "Exit codes"); the work is in
+// app/commands.cpp.
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -11,6 +12,7 @@
 int main(int argc, char** argv) {
   densa::engine::map_large_allocations();  // the peak RSS (engine/huge_pages.hpp)
   CLI::App app{"densa: sheared dense suspensions of frictional and active spheres"};
+  app.set_version_flag("--version", std::string("densa ") + DENSA_VERSION);
   app.require_subcommand(1);
   int exit_code = 0;
 
@@ -19,32 +21,44 @@ int main(int argc, char** argv) {
   run_cmd->add_option("config", run.config, "config file (TOML)")->required();
   run_cmd->add_option("--set", run.overrides, "override a key: section.key=value (repeatable)");
   run_cmd->add_option("--out", run.out, "output directory (overrides output.dir)");
-  run_cmd->add_option("--threads", run.threads, "OpenMP threads (overrides run.threads)");
+  std::int64_t run_threads = 0;
+  auto* run_threads_opt = run_cmd->add_option(
+      "--threads", run_threads, "OpenMP threads (overrides run.threads; 0: OpenMP's default)");
   run_cmd->add_flag("--force", run.force, "accept a time step beyond the stability limit");
   run_cmd->add_option("--from", run.from,
                       "start from a saved state: a run directory or checkpoint");
+  run_cmd->add_flag("--overwrite", run.overwrite,
+                    "replace the run already in the output directory (its outputs are removed)");
 
   densa::app::ResumeArgs resume;
   double resume_strain = -1.0;
   auto* resume_cmd = app.add_subcommand("resume", "continue a run from DIR/checkpoint.bin");
   resume_cmd->add_option("dir", resume.dir, "run directory")->required();
   auto* strain_opt = resume_cmd->add_option("--strain", resume_strain, "new total strain");
-  resume_cmd->add_option("--threads", resume.threads, "OpenMP threads");
+  std::int64_t resume_threads = 0;
+  auto* resume_threads_opt = resume_cmd->add_option(
+      "--threads", resume_threads, "OpenMP threads (overrides the run's run.threads)");
 
   densa::app::register_extra_commands(app, exit_code);
 
   try {
     // Subcommands registered with callbacks (render, bench) run inside parse().
     app.parse(argc, argv);
-    if (run_cmd->parsed()) return densa::app::run_command(run, densa::app::render_hook());
+    if (run_cmd->parsed()) {
+      if (run_threads_opt->count() > 0) run.threads = run_threads;
+      return densa::app::run_command(run, densa::app::render_hook());
+    }
     if (resume_cmd->parsed()) {
       if (strain_opt->count() > 0) resume.strain = resume_strain;
+      if (resume_threads_opt->count() > 0) resume.threads = resume_threads;
       return densa::app::resume_command(resume, densa::app::render_hook());
     }
     return exit_code;
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

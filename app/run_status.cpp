@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "io/checkpoint.hpp"
+#include "io/run_directory.hpp"
 #include "io/summary.hpp"
 
 namespace densa::app {
@@ -58,19 +60,22 @@ std::optional<nlohmann::json> read_json(const fs::path& f) {
   }
 }
 
-bool is_run_output(const fs::path& p) {
-  const std::string name = p.filename().string();
-  return name == "thermo.csv" || name == "summary.json" || name == "checkpoint.bin" ||
-         name == "checkpoint_failed.bin" || name == "failure.txt" ||
-         name == "velocity_correlation.csv" || p.extension() == ".vtu";
-}
-
 }  // namespace
 
 double last_thermo_strain(const fs::path& dir) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   std::ifstream in(dir / "thermo.csv", std::ios::binary);
-  if (!in) return nan;
+  std::string header;
+  if (!in || !std::getline(in, header)) return nan;
+  // The strain's column, from the header.
+  std::size_t column = 0;
+  {
+    std::istringstream names(header);
+    std::string name;
+    while (std::getline(names, name, ',') && name != "strain") ++column;
+    if (name != "strain") return nan;
+  }
+  in.clear();
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   const std::streamoff from = std::max<std::streamoff>(0, size - 65536);
@@ -81,20 +86,24 @@ double last_thermo_strain(const fs::path& dir) {
   const auto end = tail.rfind('\n');
   if (end == std::string::npos || end == 0) return nan;
   const auto begin = tail.rfind('\n', end - 1);
-  const std::string row = tail.substr(begin == std::string::npos ? 0 : begin + 1,
-                                      end - (begin == std::string::npos ? 0 : begin + 1));
-  if (row.empty() || row.rfind("strain", 0) == 0) return nan;  // the header alone
+  const std::size_t first = begin == std::string::npos ? 0 : begin + 1;
+  const std::string row = tail.substr(first, end - first);
+  if (row == header) return nan;  // the header alone
+  std::istringstream cells(row);
+  std::string cell;
+  for (std::size_t k = 0; k <= column; ++k)
+    if (!std::getline(cells, cell, ',')) return nan;
   char* stop = nullptr;
-  const double v = std::strtod(row.c_str(), &stop);
-  return stop == row.c_str() ? nan : v;
+  const double v = std::strtod(cell.c_str(), &stop);
+  return stop == cell.c_str() ? nan : v;
 }
 
 RunStatus inspect_run(const fs::path& dir) {
   RunStatus s;
   std::error_code ec;
-  s.checkpoint = fs::is_regular_file(dir / "checkpoint.bin", ec);
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    if (is_run_output(it->path())) s.outputs = true;
+  s.checkpoint = fs::is_regular_file(dir / "checkpoint.bin", ec) ||
+                 fs::is_regular_file(io::previous_checkpoint_file(dir), ec);
+  s.outputs = io::holds_run(dir);
   s.strain = last_thermo_strain(dir);
 
   if (const auto lock = read_json(dir / "densa.lock")) {
@@ -141,8 +150,7 @@ RunStatus inspect_run(const fs::path& dir) {
   return s;
 }
 
-void record_exit(const fs::path& dir, int wait_status, const std::string& command,
-                 double seconds) {
+void record_exit(const fs::path& dir, int wait_status, const std::string& command, double seconds) {
   nlohmann::json j;
   j["command"] = command;
   j["seconds"] = seconds;

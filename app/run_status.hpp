@@ -5,7 +5,7 @@
 //   failed       summary.json says "failed: ..." (exit 3), or DIR/exit.json records another
 //                exit code or a crash (a signal other than TERM, INT, HUP or KILL)
 //   interrupted  stopped before its end: exit 4, killed by a signal, or the process vanished;
-//                resumable when checkpoint.bin is there, started over when it is not
+//                resumable when a checkpoint is there, started over when none is
 //   not started  none of the run's outputs
 #pragma once
 
@@ -25,9 +25,9 @@ struct RunStatus {
   RunState state = RunState::not_started;
   std::optional<int> exit_code;  // failed: the exit code (3 physical, 2 input, 128 + signal)
   std::string detail;            // failed: the reason; running: the lock's holder
-  bool checkpoint = false;       // DIR/checkpoint.bin exists
-  bool outputs = false;          // any output of a run exists (densa run would need --overwrite)
-  bool other_host = false;       // running: the lock's holder is on another host
+  bool checkpoint = false;  // DIR/checkpoint.bin (or the previous one, checkpoint.prev.bin) exists
+  bool outputs = false;     // io::holds_run: densa run would need --overwrite
+  bool other_host = false;  // running: the lock's holder is on another host
   double strain = std::numeric_limits<double>::quiet_NaN();  // last strain in thermo.csv
 };
 

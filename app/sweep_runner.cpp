@@ -1,7 +1,6 @@
 #include "app/sweep_runner.hpp"
 
 #include <fmt/format.h>
-#include <sched.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -21,19 +20,13 @@
 #include "app/slurm_script.hpp"
 #include "app/sweep_dir.hpp"
 #include "app/sweep_spec.hpp"
+#include "app/thread_count.hpp"
 #include "engine/errors.hpp"
 #include "io/summary.hpp"
 
 namespace densa::app {
 
 namespace fs = std::filesystem;
-
-int available_cpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-}
 
 RunAction plan_action(const RunStatus& s, bool retry_failed, bool config_changed) {
   if (s.state == RunState::running) return RunAction::skip_running;

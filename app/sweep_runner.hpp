@@ -56,7 +56,4 @@ const char* action_name(RunAction a);
 std::vector<std::string> child_args(const std::string& dir, const std::string& from, RunAction a,
                                     int threads);
 
-// The CPUs this process may run on.
-int available_cpus();
-
 }  // namespace densa::app

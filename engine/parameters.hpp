@@ -63,12 +63,14 @@ struct OutputParams {
   double vtk_every = 0.0;
   double render_every = 0.0;
   double checkpoint_every = 1.0;
+  double checkpoint_minutes = 10.0;  // wall-clock minutes between checkpoints (0: off)
+  double progress_seconds = 30.0;    // seconds between progress lines off a terminal (0: off)
   bool vtk_lubrication_pairs = false;
 };
 
 struct AnalysisParams {
   double steady_start = -1.0;      // strain where the steady window starts; < 0: half of the run
-  std::int64_t blocks = 8;         // block averages for the error bars
+  std::int64_t blocks = 8;         // fewest blocks of a blocking level for the error bars (>= 2)
   std::int64_t theta_blocks = 4;   // n_b, blocks per side for the suspension temperature
   double correlation_every = 0.1;  // strain between c(r) samples in the steady window (0: off)
   std::int64_t correlation_bins = 40;

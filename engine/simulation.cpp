@@ -33,6 +33,12 @@ void Simulation::validate(const Parameters& p) {
     throw InputError(fmt::format("system.phi must be in (0, 0.74) (got {})", p.system.phi));
   positive(p.system.radius_small, "system.radii[0]");
   positive(p.system.radius_large, "system.radii[1]");
+  // Type 0 is the small sphere (docs/paraview.md, the fractions' order): [small, large].
+  if (p.system.radius_small > p.system.radius_large)
+    throw InputError(fmt::format(
+        "system.radii = [{}, {}]: the radii are [small, large], the first (type 0) may not be "
+        "larger than the second",
+        p.system.radius_small, p.system.radius_large));
   positive(p.system.density, "system.density");
   if (!(p.system.fraction_small >= 0.0 && p.system.fraction_small <= 1.0))
     throw InputError("system.fractions must be in [0, 1]");
@@ -42,8 +48,18 @@ void Simulation::validate(const Parameters& p) {
   non_negative(p.contact.friction, "contact.friction");
   positive(p.lubrication.h_cut, "lubrication.h_cut");
   positive(p.lubrication.h_min, "lubrication.h_min");
+  // The shear resistance Y_A ~ ln(a'/h) is negative for gaps beyond a': a cutoff beyond 1 would
+  // let those pairs put energy in (docs/model.md, "Forces").
+  if (!(p.lubrication.h_cut <= 1.0))
+    throw InputError(fmt::format(
+        "lubrication.h_cut must be <= 1 (got {}): the shear resistance ~ ln(a'/h) is negative for "
+        "gaps h > a'",
+        p.lubrication.h_cut));
   if (p.lubrication.h_min >= p.lubrication.h_cut)
-    throw InputError("lubrication.h_min must be smaller than lubrication.h_cut");
+    throw InputError(
+        fmt::format("lubrication.h_min must be smaller than lubrication.h_cut (got "
+                    "{} and {})",
+                    p.lubrication.h_min, p.lubrication.h_cut));
   non_negative(p.shear.rate, "shear.rate");
   non_negative(p.shear.strain, "shear.strain");
   if (!(p.active.fraction >= 0.0 && p.active.fraction <= 1.0))
@@ -151,11 +167,18 @@ void Simulation::set_clock(double time, std::int64_t step) {
 
 void Simulation::refresh() {
   rebuild_neighbors();
-  evaluate_forces(0.0, true);
+  // The forces of the state as it is. No time passes, so the springs take no increment
+  // (dt = 0). The pass still puts each spring back into its tangent plane and under its Coulomb
+  // limit (contact_force), which for a spring a step left changes at most its last bits: the
+  // springs are restored after it, so that refreshing leaves the state unchanged, however often.
+  const std::vector<Vec3> springs = pairs_.history();
+  evaluate_forces(0.0, true, 0.0);
+  pairs_.history() = springs;
 }
 
-void Simulation::evaluate_forces(double half_kick, bool detail) {
-  last_stats_ = forces_.compute(particles_, pairs_, box_, activity_, time_, dt_, half_kick, detail);
+void Simulation::evaluate_forces(double half_kick, bool detail, double spring_dt) {
+  last_stats_ =
+      forces_.compute(particles_, pairs_, box_, activity_, time_, spring_dt, half_kick, detail);
   timers_.pair += forces_.pair_seconds;
   timers_.reduce += forces_.reduce_seconds;
   forces_.pair_seconds = forces_.reduce_seconds = 0.0;
@@ -311,7 +334,7 @@ void Simulation::advance(bool fuse_next) {
     if (!all.finite) throw_non_finite_motion();
     if (needs_rebuild(all.max_disp2)) rebuild_neighbors();
     open_next_step();
-    evaluate_forces(half, pair_detail_);
+    evaluate_forces(half, pair_detail_, dt_);
   } else {
     // Opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
     // u += dt/2 F/m, w += dt/2 T/I, r += dt u. Run by the force pass's threads in its parallel
@@ -336,7 +359,7 @@ void Simulation::advance(bool fuse_next) {
       if (!all.finite) throw_non_finite_motion();
       rebuild_neighbors();
       open_next_step();
-      evaluate_forces(half, pair_detail_);
+      evaluate_forces(half, pair_detail_, dt_);
     }
   }
   // The particle pass took the next step's drift, unless the step fails its health check

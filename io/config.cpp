@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <toml++/toml.h>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -88,6 +90,10 @@ const std::vector<Key>& keys() {
        [](Parameters& p) -> void* { return &p.output.render_every; }},
       {"output", "checkpoint_every", Kind::real,
        [](Parameters& p) -> void* { return &p.output.checkpoint_every; }},
+      {"output", "checkpoint_minutes", Kind::real,
+       [](Parameters& p) -> void* { return &p.output.checkpoint_minutes; }},
+      {"output", "progress_seconds", Kind::real,
+       [](Parameters& p) -> void* { return &p.output.progress_seconds; }},
       {"output", "vtk_lubrication_pairs", Kind::boolean,
        [](Parameters& p) -> void* { return &p.output.vtk_lubrication_pairs; }},
       {"analysis", "steady_start", Kind::real,
@@ -194,11 +200,13 @@ void assign(Parameters& p, const Key& k, const toml::node& node, const std::stri
       auto a = as_number(*arr->get(0)), b = as_number(*arr->get(1));
       if (!a || !b) throw bad();
       if (full == "system.fractions") {
-        if (*a < 0 || *b < 0 || *a + *b <= 0)
-          throw InputError(
-              fmt::format("{}: key 'system.fractions' must be two non-negative "
-                          "numbers with a positive sum",
-                          at));
+        // Number fractions of the small and the large spheres: they must add up to 1 (to
+        // rounding: 1e-9), not be rescaled behind the user's back.
+        if (!(*a >= 0.0 && *b >= 0.0) || !(std::abs(*a + *b - 1.0) <= 1e-9))
+          throw InputError(fmt::format(
+              "{}: key 'system.fractions' must be two non-negative number fractions (small, "
+              "large) that sum to 1 (got [{}, {}], sum {})",
+              at, *a, *b, *a + *b));
         p.system.fraction_small = *a / (*a + *b);
       } else {
         auto* r = static_cast<PairRef*>(k.field(p));
@@ -319,6 +327,11 @@ Parameters parse_config(const std::string& text, const std::string& origin,
 
 Parameters load_config(const std::string& path, const std::vector<std::string>& overrides) {
   if (path.empty()) return parse_config("", "(defaults)", overrides);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(fmt::format(
+        "config file '{}' is a directory (a run directory is continued with `densa resume {}`)",
+        path, path));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("cannot read config file '{}'", path));
   std::stringstream ss;

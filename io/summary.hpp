@@ -1,12 +1,17 @@
-// summary.json (SPEC §3) and velocity_correlation.csv.
-//   steady.<quantity> = {mean, err, window: [g0, g1]} from block averages of the thermo rows in
-//   the steady window; config (as run); version; timings; effective temperatures
-//   F_a^2 tau_p and F_a^4 tau_p (the paper's collapse variables); velocity_correlation.xi.
+// summary.json and velocity_correlation.csv.
+//   steady.<quantity> = {mean, err, err_naive, plateau, level, blocks, independent_blocks,
+//   samples, undefined, window: [g0, g1]}: the mean of every defined thermo row in the steady
+//   window and its blocking error (engine/steady_average.hpp); window the strains of the first
+//   and last row used; null where there is no data. config (as run); version; timings;
+//   effective temperatures F_a^2 tau_p and F_a^4 tau_p (the paper's collapse variables);
+//   velocity_correlation {samples, xi, file} (null when not fitted / not written); warnings.
 #pragma once
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/kernel_timers.hpp"
@@ -27,6 +32,17 @@ nlohmann::json team_waits_json(const engine::TeamWaits& waits);
 nlohmann::json thread_phases_json(const std::vector<engine::ThreadPhases>& now,
                                   const std::vector<engine::ThreadPhases>& before, int team);
 
+// What the earlier processes that stepped a run (the run and its resumes before this one) spent,
+// summed; carried by the checkpoint (io/checkpoint.hpp).
+struct TimingTotals {
+  std::int64_t processes = 0;
+  std::int64_t steps = 0;
+  std::int64_t neighbor_builds = 0;
+  double loop_seconds = 0.0;
+  engine::KernelTimers kernels;
+  engine::TeamWaits team_waits;
+};
+
 struct RunTimings {
   std::int64_t steps = 0;  // steps taken by this process
   double loop_seconds = 0.0;
@@ -41,6 +57,9 @@ struct RunTimings {
   std::string prefetch = "auto";  // run.prefetch, and what it did at the last step:
   bool prefetch_partners = false, prefetch_records = false;
   engine::KernelTimers kernels;
+  TimingTotals earlier;  // the processes before this one (a resumed run)
+  // The whole run's: this process's and the earlier ones' added.
+  TimingTotals totals() const;
   double particle_steps_per_second() const {
     return loop_seconds > 0
                ? static_cast<double>(steps) * static_cast<double>(particles) / loop_seconds
@@ -49,14 +68,19 @@ struct RunTimings {
 };
 
 struct SteadyWindow {
-  double start = 0.0;
-  double end = 0.0;
+  double start = 0.0;                             // analysis.steady_start, or half the run
+  std::vector<std::size_t> rows;                  // the rows at or after `start`
+  std::optional<std::pair<double, double>> span;  // clock of the first and last; none if empty
 };
 
-// Window [steady_start (or half the run), last strain].
+// The thermo rows from steady_start (negative: half of the last row's strain) to the end; in
+// time rather than strain when shear.rate = 0.
 SteadyWindow steady_window(const engine::Parameters& p,
                            const std::vector<engine::ThermoSample>& rows);
 
+// summary.json's timings are the whole run's (TimingTotals over every process, with
+// `processes` their number); the thread count, the load imbalance, the pair shares, the
+// rebalances, the thread phases and the prefetch are those of the last process.
 nlohmann::json make_summary(const engine::Parameters& p,
                             const std::vector<engine::ThermoSample>& rows,
                             const engine::VelocityCorrelation& corr, const RunTimings& timings,

@@ -65,9 +65,18 @@ TEST(SweepCli, SmallLocalSweepRunsEveryRunAndCollectGivesOneRowEach) {
     EXPECT_EQ(t.at(k, "exit_code"), "NaN");
     EXPECT_DOUBLE_EQ(std::stod(t.at(k, "strain")), 0.1);
   }
-  // The table's numbers are summary.json's, exactly.
-  EXPECT_EQ(std::stod(t.at(2, "eta_r_mean")), summary["steady"]["eta_r"]["mean"].get<double>());
-  EXPECT_EQ(std::stod(t.at(2, "mu_err")), summary["steady"]["mu"]["err"].get<double>());
+  // The table's numbers are summary.json's, exactly; null there (too few blocks for an error
+  // bar) is NaN here.
+  for (const char* q : {"eta_r", "mu", "z"})
+    for (const char* part : {"mean", "err"}) {
+      const auto& v = summary["steady"][q][part];
+      const std::string cell = t.at(2, std::string(q) + "_" + part);
+      if (v.is_null()) {
+        EXPECT_EQ(cell, "NaN") << q << part;
+      } else {
+        EXPECT_EQ(std::stod(cell), v.get<double>()) << q << part;
+      }
+    }
   for (const char* q : {"eta_r_contact_mean", "pressure_mean", "J_mean", "z_mean", "n_fc_mean",
                         "theta_s_mean", "N1_mean", "N2_mean", "xi_mean", "xi_err"})
     EXPECT_NO_FATAL_FAILURE(t.col(q));

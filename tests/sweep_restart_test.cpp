@@ -207,7 +207,7 @@ TEST(SweepRestart, CollectTellsEveryStateOfARun) {
   ASSERT_EQ(t.rows.size(), 5u);
   EXPECT_EQ(t.at(0, "status"), "done");
   EXPECT_EQ(t.at(0, "eta_r_mean"), "NaN");
-  EXPECT_NE(t.at(0, "eta_r_err"), "NaN");
+  EXPECT_NE(t.at(0, "z_mean"), "NaN");
   EXPECT_EQ(t.at(1, "status"), "running");
   EXPECT_EQ(t.at(2, "status"), "interrupted");
   EXPECT_EQ(t.at(2, "eta_r_mean"), "NaN");  // no summary: no data

@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   clang libclang-rt-14-dev python3
   python3-numpy python3-scipy python3-pandas python3-matplotlib python3-pytest flake8
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "app/start_from.hpp"
 #include "app/stop_signal.hpp"
 #include "app/thread_count.hpp"
 #include "engine/errors.hpp"
@@ -21,7 +22,6 @@ namespace densa::app {
 
 namespace fs = std::filesystem;
 
-namespace {
 void validate_output(const engine::Parameters& p) {
   const std::pair<const char*, double> cadences[] = {
       {"output.thermo_every", p.output.thermo_every},
@@ -44,7 +44,6 @@ void validate_output(const engine::Parameters& p) {
     throw InputError("analysis.correlation_bins must be in [1, 100000]");
   if (p.output.dir.empty()) throw InputError("output.dir must not be empty");
 }
-}  // namespace
 
 int run_command(const RunArgs& args, const RenderHook& render) {
   const StopSignals signals;
@@ -85,7 +84,8 @@ int run_command(const RunArgs& args, const RenderHook& render) {
           "'{}' already holds a run (thermo.csv, checkpoints or frames): `densa resume {}` "
           "continues it, `--overwrite` replaces it",
           dir.string(), dir.string()));
-    ctx.sim = std::make_unique<engine::Simulation>(p);
+    ctx.sim = args.from.empty() ? std::make_unique<engine::Simulation>(p)
+                                : simulation_from(p, args.from, dir);
   } catch (...) {
     lock.reset();
     if (!existed) fs::remove(dir, ec);  // only if still empty

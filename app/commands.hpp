@@ -22,6 +22,7 @@ struct RunArgs {
   std::string out;
   std::optional<std::int64_t> threads;  // --threads: overrides run.threads (0: OpenMP's default)
   bool force = false;
+  std::string from;  // a run directory or checkpoint to start from (app/start_from.hpp)
   bool overwrite = false;
 };
 
@@ -33,5 +34,9 @@ struct ResumeArgs {
 
 int run_command(const RunArgs& args, const RenderHook& render);
 int resume_command(const ResumeArgs& args, const RenderHook& render);
+
+// The checks of the output and analysis keys that `densa run` makes before anything is written
+// (InputError naming the key); Simulation::validate checks the rest.
+void validate_output(const engine::Parameters& p);
 
 }  // namespace densa::app

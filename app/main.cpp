@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   auto* run_threads_opt = run_cmd->add_option(
       "--threads", run_threads, "OpenMP threads (overrides run.threads; 0: OpenMP's default)");
   run_cmd->add_flag("--force", run.force, "accept a time step beyond the stability limit");
+  run_cmd->add_option("--from", run.from,
+                      "start from a saved state: a run directory or checkpoint");
   run_cmd->add_flag("--overwrite", run.overwrite,
                     "replace the run already in the output directory (its outputs are removed)");
 

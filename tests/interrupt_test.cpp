@@ -21,11 +21,11 @@ using testing_support::line_count;
 using testing_support::read_file;
 using testing_support::run_densa;
 
-// 200 spheres, a thermo row every 500 steps; the reference run goes to strain 0.02 (10000
+// 200 spheres, a thermo row every 500 steps; the reference run goes to strain 0.1 (50000
 // steps), a run to be stopped is given strain 10 so that it is still running when stopped.
 constexpr const char* kConfig =
     "[system]\nn = 200\nphi = 0.5\n[active]\nfraction = 0.3\nforce = 1.0\npersistence = 0.5\n"
-    "[shear]\nstrain = 0.02\n[output]\nthermo_every = 0.001\ncheckpoint_every = 0\n"
+    "[shear]\nstrain = 0.1\n[output]\nthermo_every = 0.001\ncheckpoint_every = 0\n"
     "checkpoint_minutes = 0\n";
 
 class Interrupt : public ::testing::Test {
@@ -43,7 +43,7 @@ class Interrupt : public ::testing::Test {
       ::waitpid(child_, nullptr, 0);
     }
   }
-  // The reference: a run to strain 0.02 that nothing stops.
+  // The reference: a run to strain 0.1 that nothing stops, long against the moment a stopped run is stopped on a fast node (a few thousand steps).
   std::string straight_thermo() {
     const auto r = run_densa("run " + cfg_.string() + " --out " + (dir_ / "straight").string() +
                              " --threads 1");
@@ -89,18 +89,18 @@ TEST_F(Interrupt, SigtermWritesACheckpointAndASummaryAndExitsWith4ThenResumeMatc
   EXPECT_EQ(summary.at("status"), "interrupted");
   const auto steps_before = summary.at("timings").at("steps").get<std::int64_t>();
   EXPECT_GT(steps_before, 0);
-  EXPECT_LT(steps_before, 10000);  // stopped well before the reference's end
+  EXPECT_LT(steps_before, 50000);  // stopped well before the reference's end
   // The rows so far are the straight run's first rows.
   const std::string rows = read_file(out / "thermo.csv");
   EXPECT_EQ(straight.compare(0, rows.size(), rows), 0);
 
-  const auto resumed = run_densa("resume " + out.string() + " --strain 0.02 --threads 1");
+  const auto resumed = run_densa("resume " + out.string() + " --strain 0.1 --threads 1");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_EQ(read_file(out / "thermo.csv"), straight);
   const auto done = nlohmann::json::parse(read_file(out / "summary.json"));
   EXPECT_EQ(done.at("status"), "completed");
   EXPECT_EQ(done.at("timings").at("processes"), 2);
-  EXPECT_EQ(done.at("timings").at("steps"), 10000);  // the two processes' steps
+  EXPECT_EQ(done.at("timings").at("steps"), 50000);  // the two processes' steps
 }
 
 TEST_F(Interrupt, SigintStopsTheRunTheSameWay) {
@@ -115,12 +115,12 @@ TEST_F(Interrupt, SigintStopsTheRunTheSameWay) {
   EXPECT_TRUE(fs::exists(out / "checkpoint.bin"));
 }
 
-// SIGKILL gives no chance to write anything: the wall-clock checkpoints (every 0.003 minutes
+// SIGKILL gives no chance to write anything: the wall-clock checkpoints (every 0.001 minutes
 // here, none by strain) are what the resume starts from.
 TEST_F(Interrupt, AKilledRunResumesFromItsLastWallClockCheckpoint) {
   const std::string straight = straight_thermo();
   const fs::path out = dir_ / "killed";
-  const pid_t pid = start_long_run(out, {"output.checkpoint_minutes=0.003"});
+  const pid_t pid = start_long_run(out, {"output.checkpoint_minutes=0.001"});
   ASSERT_TRUE(testing_support::wait_until([&] {
     return (fs::exists(out / "checkpoint.prev.bin") && line_count(out / "thermo.csv") >= 3) ||
            testing_support::has_ended(pid);
@@ -128,7 +128,7 @@ TEST_F(Interrupt, AKilledRunResumesFromItsLastWallClockCheckpoint) {
   ::kill(pid, SIGKILL);
   ASSERT_EQ(wait_child(), 128 + SIGKILL);
   EXPECT_FALSE(fs::exists(out / "summary.json"));
-  const auto resumed = run_densa("resume " + out.string() + " --strain 0.02 --threads 1");
+  const auto resumed = run_densa("resume " + out.string() + " --strain 0.1 --threads 1");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("taking over the lock"), std::string::npos) << resumed.output;
   EXPECT_EQ(read_file(out / "thermo.csv"), straight);
@@ -149,7 +149,7 @@ TEST_F(Interrupt, ADamagedNewestCheckpointGivesWayToThePreviousOne) {
     f.seekp(static_cast<std::streamoff>(fs::file_size(out / "checkpoint.bin") / 2));
     f.put('\x5a');
   }
-  const auto resumed = run_densa("resume " + out.string() + " --strain 0.02 --threads 1");
+  const auto resumed = run_densa("resume " + out.string() + " --strain 0.1 --threads 1");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("checksum mismatch"), std::string::npos) << resumed.output;
   EXPECT_NE(resumed.output.find("resuming from the checkpoint before it"), std::string::npos)

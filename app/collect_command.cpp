@@ -72,16 +72,6 @@ struct Row {
   std::map<std::string, std::pair<double, double>> q;  // quantity -> (mean, err)
 };
 
-std::optional<nlohmann::json> read_summary(const fs::path& f) {
-  std::ifstream in(f);
-  if (!in) return std::nullopt;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    return std::nullopt;
-  }
-}
-
 }  // namespace
 
 std::string collect_table(const std::string& dir_name, bool by_state) {
@@ -107,7 +97,7 @@ std::string collect_table(const std::string& dir_name, bool by_state) {
           r.contains("values") && r["values"].contains(k) ? value_text(r["values"][k]) : "");
     const fs::path d = dir / row.dir;
     if (fs::is_directory(d)) row.status = inspect_run(d);
-    if (const auto s = read_summary(d / "summary.json")) {
+    if (const auto s = read_json(d / "summary.json")) {
       if (s->contains("steady") && (*s)["steady"].is_object())
         for (const auto& [q, v] : (*s)["steady"].items()) {
           if (!v.is_object()) continue;

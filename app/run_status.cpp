@@ -48,8 +48,6 @@ std::string this_host() {
   return name;
 }
 
-namespace {
-
 std::optional<nlohmann::json> read_json(const fs::path& f) {
   std::ifstream in(f);
   if (!in) return std::nullopt;
@@ -59,8 +57,6 @@ std::optional<nlohmann::json> read_json(const fs::path& f) {
     return std::nullopt;
   }
 }
-
-}  // namespace
 
 double last_thermo_strain(const fs::path& dir) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();

@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -42,6 +43,9 @@ double last_thermo_strain(const std::filesystem::path& dir);
 void record_exit(const std::filesystem::path& dir, int wait_status, const std::string& command,
                  double seconds);
 void clear_exit(const std::filesystem::path& dir);
+
+// A JSON file's contents; nullopt when it is missing or not JSON (a run may be writing it).
+std::optional<nlohmann::json> read_json(const std::filesystem::path& f);
 
 // A process id lives on this host (kill(pid, 0) succeeds or is refused for permission).
 bool process_alive(long pid);

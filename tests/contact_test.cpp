@@ -3,6 +3,8 @@
 // pair-force properties.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "engine/errors.hpp"
@@ -131,25 +133,47 @@ TEST(Contact, TangentialHistoryIsRotatedIntoTheTangentPlane) {
   }
 }
 
+// A stuck contact whose pair rotates rigidly about z through 0.2 rad: the surface velocity
+// difference is zero (objectivity), so the spring grows by nothing, and it must turn with the
+// pair (docs/model.md "Forces": kept in the tangent plane with its length). Its part in the
+// plane of rotation, tangent t = z x n, follows t exactly (the projection onto the new tangent
+// plane and the rescaling to the old length turn it by the step's angle); its part along the
+// axis stays. A spring that did not turn would stay fixed in space, and after 0.2 rad a fifth
+// of it would lie along n.
 TEST(Contact, SpringFollowsAPairRotatingRigidly) {
-  // A stuck contact rotating rigidly about z: the spring turns with the pair, keeps its length
-  // and so its force magnitude.
   engine::ContactModel m{1e4, 1e4, 1.0};
-  Vec3 xi{0, 0, 1e-3};  // initial spring along z, tangent to n = x
-  const double W = 0.1, dt = 1e-3;
-  double ft0 = -1;
-  for (int step = 0; step < 2000; ++step) {
-    const double th = W * dt * step;
-    const Vec3 n{std::cos(th), std::sin(th), 0};
-    const Vec3 rij = (2.0 - 1e-3) * n;
-    const auto g = engine::pair_geometry(rij, 1.0, 1.0);
-    const Vec3 w{0, 0, W};
-    const Vec3 dlin = cross(w, rij);
-    const Vec3 du = engine::surface_velocity_difference(g, dlin, w, w);
-    const auto f = engine::contact_force(m, g, du, dt, xi);
-    if (ft0 < 0) ft0 = norm(f.tangential);
-    EXPECT_NEAR(norm(f.tangential), ft0, 1e-9);
-    EXPECT_NEAR(dot(xi, n), 0.0, 1e-12);
+  const double W = 0.1, dt = 1e-3, len = 5e-4;  // k_t len = mu_p k_n delta / 2
+  const int steps = 2000;                       // W dt steps = 0.2 rad
+  // In the plane of rotation (along t(0) = y), and tilted 45 degrees out of it.
+  for (const double tilt : {0.0, M_PI / 4}) {
+    Vec3 xi = len * Vec3{0, std::cos(tilt), std::sin(tilt)};
+    double worst_in_plane = 0.0, worst_axial = 0.0, worst_normal = 0.0;
+    for (int step = 1; step <= steps; ++step) {
+      const double th = W * dt * step;
+      const Vec3 n{std::cos(th), std::sin(th), 0};
+      const Vec3 t{-std::sin(th), std::cos(th), 0};
+      const Vec3 rij = (2.0 - 1e-3) * n;  // a sphere of radius 1 at 0 and one at rij
+      const auto g = engine::pair_geometry(rij, 1.0, 1.0);
+      const Vec3 w{0, 0, W};
+      const Vec3 du = engine::surface_velocity_difference(g, cross(w, rij), w, w);
+      ASSERT_LT(norm(du), 1e-15);
+      const auto f = engine::contact_force(m, g, du, dt, xi);
+      ASSERT_FALSE(f.sliding);
+      EXPECT_NEAR(norm(f.tangential), m.kt * len, 1e-9 * m.kt * len);
+      worst_normal = std::max(worst_normal, std::abs(dot(xi, n)) / len);
+      if (tilt == 0.0) {
+        worst_in_plane = std::max(worst_in_plane, norm(xi - len * t) / len);
+      } else {
+        // Each step's projection shortens the in-plane part by cos(W dt) before the rescaling:
+        // the spring tilts towards the axis by O(W dt) of its angle per radian turned, here
+        // (W dt)^2 / 4 per step, 5e-6 rad over the 0.2 rad.
+        worst_in_plane = std::max(worst_in_plane, std::abs(dot(xi, t) / len - std::cos(tilt)));
+        worst_axial = std::max(worst_axial, std::abs(xi.z / len - std::sin(tilt)));
+      }
+    }
+    EXPECT_LT(worst_normal, 1e-12) << "tilt " << tilt;
+    EXPECT_LT(worst_in_plane, tilt == 0.0 ? 1e-12 : 1e-5) << "tilt " << tilt;
+    EXPECT_LT(worst_axial, 1e-5) << "tilt " << tilt;
   }
 }
 

@@ -1,7 +1,8 @@
 // Micro-benchmarks of the step loop's kernels, parameterised by N and phi (x100):
 // cell-list build, pair-list build, Verlet rebuild, the force pass (pairs + per-particle sums), a
 // whole step, ten systems stepped in turn (the pair loop without a learnt branch history), the
-// per-particle pass and the drift alone, the stress and the thermo sample. Run:
+// per-particle pass and the drift alone, the stress and the thermo sample; and the waits of a
+// team of two with a lopsided split of the pair list. Run:
 // build/bench/densa_microbench
 // --benchmark_filter=...
 #include <benchmark/benchmark.h>
@@ -104,6 +105,50 @@ void BM_Step(benchmark::State& state, bool lubrication, bool detail) {
 BENCHMARK_CAPTURE(BM_Step, full, true, false)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, contact_only, false, false)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, full_observed, true, true)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+
+// A team of two with a lopsided split of the pair list, 95 % of the pairs for thread 0, step by
+// step (N = 2000, phi = 0.55, a third active): thread 1 then waits at the barrier after the pair
+// pass for about as long as thread 0's pair pass is longer than its own, since the barrier after
+// the drift starts both pair passes together (engine::ThreadPhases). Counters, in us per step:
+// each thread's pair pass (pairs0_us, pairs1_us) and thread 1's wait after it (wait1_us); and
+// wait_over_lag, that wait over the difference of the two pair passes (near 1 on a quiet
+// machine; a loaded one takes a thread's core away at times of its own). The shares are set again
+// before every step, so that the rebalancing does not even them out.
+void BM_StepLopsidedShares(benchmark::State& state) {
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+  static std::unique_ptr<Simulation> sim;
+  if (!sim) {
+    Parameters p;
+    p.system.n = 2000;
+    p.system.phi = 0.55;
+    p.active.fraction = 0.3;
+    p.active.force = 1.0;
+    sim = std::make_unique<Simulation>(p);
+    sim->set_pair_detail(false);
+  }
+  sim->set_pair_shares({0.95, 0.05});
+  sim->step();  // the split in place, and a team of two
+  const std::vector<densa::engine::ThreadPhases> before = sim->forces().thread_phases();
+  for (auto _ : state) {
+    sim->set_pair_shares({0.95, 0.05});
+    sim->step();
+  }
+  const std::vector<densa::engine::ThreadPhases>& now = sim->forces().thread_phases();
+  omp_set_num_threads(threads);
+  if (now.size() < 2 || before.size() < 2) {
+    state.SkipWithError("no team of two (OMP_NUM_THREADS=1?)");
+    return;
+  }
+  const densa::engine::ThreadPhases t0 = now[0].since(before[0]), t1 = now[1].since(before[1]);
+  const double it = static_cast<double>(state.iterations());
+  state.SetItemsProcessed(state.iterations() * 2000);
+  state.counters["pairs0_us"] = 1e6 * t0.pairs / it;
+  state.counters["pairs1_us"] = 1e6 * t1.pairs / it;
+  state.counters["wait1_us"] = 1e6 * t1.wait_after_pairs / it;
+  state.counters["wait_over_lag"] = t1.wait_after_pairs / (t0.pairs - t1.pairs);
+}
+BENCHMARK(BM_StepLopsidedShares)->Unit(benchmark::kMicrosecond);
 
 // Ten systems of N particles with different seeds, stepped in turn. The branch predictor
 // learns the pair loop's outcomes of one N = 10^3 system from step to step (about 5000 pairs),

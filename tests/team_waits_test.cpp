@@ -1,7 +1,9 @@
 // The force pass's record of what its threads spent waiting for one another (engine::TeamWaits,
-// ForceCompute::team_waits): nothing with one thread; with two threads and a lopsided split of
-// the pair list, the thread with the small share waits at the barrier after the pair pass for
-// most of that pass.
+// ForceCompute::team_waits) and of each thread's parts (engine::ThreadPhases): its bookkeeping,
+// which holds however long each part takes. Nothing with one thread; with two, every part and
+// wait is a duration, the threads' waits add up to the team's, and each thread's parts and waits
+// fit, one after the other, in the regions the team ran. How long one thread waits for the other
+// is a measurement, not a property: bench/engine_bench.cpp's BM_StepLopsidedShares gives it.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -30,71 +32,74 @@ TEST(TeamWaits, NoneWithOneThread) {
   EXPECT_TRUE(sim.forces().thread_phases().empty());
 }
 
-// Each thread's parts (engine::ThreadPhases): with 95 % of the pairs, thread 0's pair pass is the
-// long one; the threads' waits add up to the team's, and every thread's parts and waits fit in
-// the team's time.
-TEST(TeamWaits, EachThreadsPartsShowWhichThreadWasLate) {
+// Steps one at a time and in a batch (whose particle passes also take the next drift), with a
+// lopsided split of the pair list, so that the waits are not all zero.
+TEST(TeamWaits, TheThreadsPartsAndWaitsAddUpToTheTeamsTime) {
   omp_set_num_threads(2);
   engine::Simulation sim(system_of(2000));
   const engine::TeamWaits before = sim.forces().team_waits();
   const std::vector<engine::ThreadPhases> phases_before = sim.forces().thread_phases();
   sim.set_pair_shares({0.95, 0.05});
-  sim.run_steps(15);
+  const double from = omp_get_wtime();
+  for (int k = 0; k < 5; ++k) sim.step();
+  sim.run_steps(10);
+  const double wall = omp_get_wtime() - from;
+  ASSERT_EQ(sim.forces().pair_ranges().ranges(), 2u);
   const std::vector<engine::ThreadPhases>& now = sim.forces().thread_phases();
   ASSERT_EQ(now.size(), 2u);
   const engine::TeamWaits w = sim.forces().team_waits().since(before);
   engine::ThreadPhases t[2];
   for (std::size_t r = 0; r < 2; ++r)
     t[r] = now[r].since(r < phases_before.size() ? phases_before[r] : engine::ThreadPhases{});
-  // 19 times the pairs (no tighter claim on times: other processes may hold a core a while).
-  EXPECT_GT(t[0].pairs, t[1].pairs);
-  EXPECT_NEAR(t[0].wait_after_pairs + t[1].wait_after_pairs, w.after_pairs, 1e-9);
-  EXPECT_NEAR(t[0].wait_after_opening + t[1].wait_after_opening, w.after_opening, 1e-9);
-  EXPECT_NEAR(t[0].wait_at_end + t[1].wait_at_end, w.at_end, 1e-9);
+  // The team's waits are its threads' waits.
+  EXPECT_NEAR(t[0].wait_after_opening + t[1].wait_after_opening, w.after_opening, 1e-12);
+  EXPECT_NEAR(t[0].wait_after_pairs + t[1].wait_after_pairs, w.after_pairs, 1e-12);
+  EXPECT_NEAR(t[0].wait_at_end + t[1].wait_at_end, w.at_end, 1e-12);
+  EXPECT_DOUBLE_EQ(w.total(), w.after_opening + w.after_pairs + w.at_end);
+  // Two threads in regions that lie inside the 15 steps.
+  EXPECT_GT(w.team_seconds, 0.0);
+  EXPECT_LE(w.team_seconds, 2.0 * wall);
+  EXPECT_LE(w.total(), w.team_seconds);
+  EXPECT_GE(w.share(), 0.0);
+  EXPECT_LE(w.share(), 1.0);
+  EXPECT_DOUBLE_EQ(w.share(), w.total() / w.team_seconds);
   for (const engine::ThreadPhases& p : t) {
-    EXPECT_GT(p.opening, 0.0);
-    EXPECT_GT(p.particles, 0.0);
+    for (double part : {p.opening, p.pairs, p.particles}) EXPECT_GT(part, 0.0);
+    for (double wait : {p.wait_after_opening, p.wait_after_pairs, p.wait_at_end})
+      EXPECT_GE(wait, 0.0);
+    // Each thread's parts and waits follow one another inside the regions: together at most
+    // the regions' time (the team's seconds over its two threads).
     const double all = p.opening + p.pairs + p.particles + p.wait_after_opening +
                        p.wait_after_pairs + p.wait_at_end;
-    EXPECT_LE(all, 0.5 * w.team_seconds * 1.001);
+    EXPECT_LE(all, 0.5 * w.team_seconds * (1 + 1e-12));
   }
 }
 
-TEST(TeamWaits, TheThreadWithTheSmallShareWaitsAfterThePairPass) {
+// since() is the difference field by field, and a record never decreases.
+TEST(TeamWaits, RecordsOnlyGrowAndSinceIsTheirDifference) {
   omp_set_num_threads(2);
   engine::Simulation sim(system_of(2000));
-  const engine::TeamWaits before = sim.forces().team_waits();
-  const std::vector<engine::ThreadPhases> phases_before = sim.forces().thread_phases();
-  const double pair_before = sim.timers().pair;
-  // 95 % of the pairs for thread 0, 5 % for thread 1: thread 1 waits after every pair pass for
-  // as long as thread 0's pass is longer than its own, since the barrier after the drift starts
-  // them together (step by step: inside a batch the pass starts at the region's fork, which
-  // wakes the threads at times of their own, milliseconds apart on a loaded machine). This
-  // holds whether or not a balance window closes and moves the shares before the end (it
-  // closes after 20 evaluations, or sooner once they took 20 ms, as under a sanitizer).
-  sim.set_pair_shares({0.95, 0.05});
-  for (int k = 0; k < 15; ++k) sim.step();
-  ASSERT_EQ(sim.forces().pair_ranges().ranges(), 2u);
-  const engine::TeamWaits w = sim.forces().team_waits().since(before);
-  const double pair_seconds = sim.timers().pair - pair_before;
-  ASSERT_GT(pair_seconds, 0.0);
-  const std::vector<engine::ThreadPhases>& now = sim.forces().thread_phases();
-  ASSERT_EQ(now.size(), 2u);
-  engine::ThreadPhases t[2];
-  for (std::size_t r = 0; r < 2; ++r)
-    t[r] = now[r].since(r < phases_before.size() ? phases_before[r] : engine::ThreadPhases{});
-  ASSERT_GT(t[0].pairs, t[1].pairs);
-  EXPECT_GT(t[1].wait_after_pairs, 0.5 * (t[0].pairs - t[1].pairs))
-      << "thread 1 waited " << t[1].wait_after_pairs << " s; the pair passes took " << t[0].pairs
-      << " and " << t[1].pairs << " s";
-  EXPECT_GE(w.after_pairs, t[1].wait_after_pairs);
-  // Two threads' time in the regions, and the waits inside it.
-  EXPECT_GT(w.team_seconds, 2.0 * t[0].pairs);
-  EXPECT_GE(w.after_opening, 0.0);
-  EXPECT_GE(w.at_end, 0.0);
-  EXPECT_LE(w.total(), w.team_seconds);
-  EXPECT_GT(w.share(), 0.0);
-  EXPECT_LT(w.share(), 1.0);
+  const engine::TeamWaits a = sim.forces().team_waits();
+  const std::vector<engine::ThreadPhases> pa = sim.forces().thread_phases();
+  sim.run_steps(5);
+  const engine::TeamWaits b = sim.forces().team_waits();
+  const engine::TeamWaits d = b.since(a);
+  EXPECT_EQ(d.after_opening, b.after_opening - a.after_opening);
+  EXPECT_EQ(d.after_pairs, b.after_pairs - a.after_pairs);
+  EXPECT_EQ(d.at_end, b.at_end - a.at_end);
+  EXPECT_EQ(d.team_seconds, b.team_seconds - a.team_seconds);
+  EXPECT_GE(d.after_opening, 0.0);
+  EXPECT_GE(d.after_pairs, 0.0);
+  EXPECT_GE(d.at_end, 0.0);
+  EXPECT_GT(d.team_seconds, 0.0);
+  const std::vector<engine::ThreadPhases>& pb = sim.forces().thread_phases();
+  ASSERT_EQ(pb.size(), 2u);
+  for (std::size_t r = 0; r < pb.size(); ++r) {
+    const engine::ThreadPhases q = pb[r].since(r < pa.size() ? pa[r] : engine::ThreadPhases{});
+    for (double part :
+         {q.opening, q.pairs, q.particles, q.wait_after_opening, q.wait_after_pairs, q.wait_at_end})
+      EXPECT_GE(part, 0.0);
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // fuzz_regression_test.cpp.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -160,16 +161,20 @@ TEST(FuzzRegression, VtuCompressedBlocksRunningPastTheFileAreRefused) {
   }
 }
 
-// The probe tells a good file, one VTK crashes on and one it takes too long on apart. A limit of
-// 0 ms cannot be met by any parse (the first check comes right after fork()); the child is
-// killed and reaped.
+// The probe tells a good file, one VTK crashes on and one it takes too long on apart, whatever
+// the machine's speed: the good file and the crashing one have a minute, and the slow "file" is a
+// named pipe that no one writes, whose open() blocks VTK's reader for ever (the child is killed
+// at the limit and reaped). The limit the probe gives a file by its size is a formula.
 TEST(FuzzRegression, VtuProbeSortsGoodCrashingAndSlowParses) {
   const fs::path good = corpus("contacts_zlib.vtu");
-  EXPECT_EQ(io::probe_vtu(good, io::vtu_probe_limit(fs::file_size(good))), io::VtuProbe::parses);
+  EXPECT_EQ(io::probe_vtu(good, std::chrono::seconds(60)), io::VtuProbe::parses);
   EXPECT_EQ(
       io::probe_vtu(corpus("crash-b64hdr01-inline-block-count-2e61.vtu"), std::chrono::seconds(60)),
       io::VtuProbe::crashes);
-  EXPECT_EQ(io::probe_vtu(good, std::chrono::milliseconds(0)), io::VtuProbe::too_slow);
+  const testing_support::ScratchDir scratch("densa_vtu_probe_fifo_");
+  const fs::path fifo = scratch.path / "never_written.vtu";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(io::probe_vtu(fifo, std::chrono::milliseconds(100)), io::VtuProbe::too_slow);
   EXPECT_EQ(io::vtu_probe_limit(0), std::chrono::milliseconds(1000));
   EXPECT_EQ(io::vtu_probe_limit(150'000'000), std::chrono::milliseconds(151'000));
 }

@@ -1,9 +1,11 @@
 // SpinBarrier (engine/spin_barrier.hpp), the step's barrier between the drift, the pair pass and
 // the particle pass: no thread leaves before all arrived, and what each wrote before is what the
-// others read after, round after round, spinning or asleep; and a team of one passes.
+// others read after, round after round, spinning or asleep; a team of one passes and leaves it
+// at rest; a copy starts at rest.
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <atomic>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -14,8 +16,7 @@ namespace densa {
 namespace {
 
 // Rounds of: write my slot, barrier, read every slot, barrier.
-int wrong_reads(int team_size, int rounds) {
-  engine::SpinBarrier barrier;
+int wrong_reads(engine::SpinBarrier& barrier, int team_size, int rounds) {
   std::vector<long> slot(static_cast<std::size_t>(team_size), -1);
   int wrong = 0;
 #pragma omp parallel num_threads(team_size) reduction(+ : wrong)
@@ -31,6 +32,11 @@ int wrong_reads(int team_size, int rounds) {
     }
   }
   return wrong;
+}
+
+int wrong_reads(int team_size, int rounds) {
+  engine::SpinBarrier barrier;
+  return wrong_reads(barrier, team_size, rounds);
 }
 
 TEST(SpinBarrier, EveryThreadSeesWhatEveryOtherWroteBeforeIt) {
@@ -61,12 +67,55 @@ TEST(SpinBarrier, ALateThreadWakesTheOneThatWentToSleep) {
   EXPECT_EQ(wrong, 0);
 }
 
-TEST(SpinBarrier, ATeamOfOnePassesAndACopyStartsAtRest) {
+// The force pass's barrier serves a team of one (a step below kParallelThreshold particles) and
+// then a team of two on the same object: a team of one passes at once, and leaves the barrier at
+// rest. (A barrier that kept its thread counted would hang a team of one at its second wait,
+// which ctest reports at its timeout, and would let the first thread of the team of two through
+// before the other arrived: its reads of the other's slot would be wrong.)
+TEST(SpinBarrier, ATeamOfOnePassesAndLeavesTheBarrierAtRestForATeamOfTwo) {
   engine::SpinBarrier barrier;
-  for (int round = 0; round < 3; ++round) barrier.wait(1);
-  engine::SpinBarrier copy = barrier;
-  copy.wait(1);
-  SUCCEED();
+  int passed = 0;
+  for (int round = 0; round < 3; ++round) {
+    barrier.wait(1);
+    ++passed;
+  }
+  EXPECT_EQ(passed, 3);
+  EXPECT_EQ(wrong_reads(barrier, 2, 200), 0);
+  barrier.wait(1);
+  EXPECT_EQ(wrong_reads(barrier, 2, 200), 0);
+}
+
+// ForceCompute is copied and assigned with its barrier: the copy starts at rest, even when the
+// original has a thread waiting in it. Here thread 1 of a team of two has called the original's
+// wait and waits for thread 0, which meanwhile copies and assigns the barrier and passes each
+// copy as a team of one, then joins thread 1; the copies then serve a team of two.
+TEST(SpinBarrier, ACopyOfABarrierInUseStartsAtRest) {
+  engine::SpinBarrier original;
+  engine::SpinBarrier copied;
+  engine::SpinBarrier assigned;
+  std::atomic<bool> waiting{false};
+  int passed = 0;
+#pragma omp parallel num_threads(2)
+  {
+    if (omp_get_thread_num() == 1) {
+      waiting.store(true);
+      original.wait(2);
+    } else if (omp_get_num_threads() == 2) {
+      while (!waiting.load()) {
+      }
+      engine::SpinBarrier copy = original;
+      copy.wait(1);
+      assigned = original;
+      assigned.wait(1);
+      copied = copy;
+      passed = 2;
+      original.wait(2);
+    }
+  }
+  ASSERT_EQ(passed, 2);
+  EXPECT_EQ(wrong_reads(copied, 2, 200), 0);
+  EXPECT_EQ(wrong_reads(assigned, 2, 200), 0);
+  EXPECT_EQ(wrong_reads(original, 2, 200), 0);
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 // Checkpoint and restart (issue: "checkpoints that never lose a run"): bitwise continuation,
-// refusal of damaged files, survival of a kill during the write.
+// refusal of damaged files, survival of a kill in the middle of a write.
 #include <gtest/gtest.h>
 #include <omp.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 
 #include "engine/errors.hpp"
 #include "io/checkpoint.hpp"
+#include "tests/file_bytes.hpp"
 
 namespace densa {
 namespace {
@@ -148,27 +150,65 @@ TEST(Checkpoint, DamagedOrForeignFilesAreRefused) {
   EXPECT_NO_THROW(io::read_checkpoint(good));
 }
 
-TEST(Checkpoint, KillDuringWriteLeavesALoadableCheckpoint) {
+// A kill in the middle of a write, at chosen bytes: a child process may write at most `limit`
+// bytes to a file (RLIMIT_FSIZE); its write past them raises SIGXFSZ, whose handler kills the
+// process with SIGKILL right there, between two write() calls of the checkpoint.
+extern "C" void kill_self(int) { ::kill(::getpid(), SIGKILL); }
+
+// Writes a checkpoint of `sim` to `file` in a child killed after `limit` bytes; its exit status.
+int write_killed_after(std::uintmax_t limit, const fs::path& file, const engine::Simulation& sim,
+                       const io::RunState& state) {
+  const pid_t child = fork();
+  if (child == 0) {
+    const rlimit most{static_cast<rlim_t>(limit), static_cast<rlim_t>(limit)};
+    ::signal(SIGXFSZ, kill_self);
+    if (::setrlimit(RLIMIT_FSIZE, &most) != 0) ::_exit(10);
+    try {
+      io::write_checkpoint(file, sim, state);
+    } catch (...) {
+      ::_exit(11);
+    }
+    ::_exit(12);  // the whole checkpoint fitted
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return status;
+}
+
+// The kill leaves the write's temporary file cut at that byte, and the last checkpoint as it
+// was, byte for byte: still the one that loads. Killed before the first byte, in the header,
+// after a page, halfway, in the last word and before the last byte.
+TEST(Checkpoint, KillDuringWriteLeavesTheLastCheckpoint) {
   engine::Parameters p = active_params();
-  p.system.n = 2000;  // a write takes a while
+  p.system.n = 2000;
   p.system.phi = 0.4;
   engine::Simulation sim(p);
   const auto dir = scratch("kill");
   const auto file = dir / "checkpoint.bin";
+  const fs::path tmp = file.string() + ".tmp";
   io::RunState state{0, 0, engine::VelocityCorrelation(5.0, 4), {}, {}};
   io::write_checkpoint(file, sim, state);
-  for (int attempt = 0; attempt < 5; ++attempt) {
-    const pid_t child = fork();
-    ASSERT_GE(child, 0);
-    if (child == 0) {
-      for (;;) io::write_checkpoint(file, sim, state);  // until killed
-    }
-    usleep(static_cast<useconds_t>(20000 + 7000 * attempt));
-    kill(child, SIGKILL);
-    int status = 0;
-    waitpid(child, &status, 0);
-    EXPECT_NO_THROW(io::read_checkpoint(file)) << "attempt " << attempt;
+  const std::string last = testing_support::slurp(file);
+  sim.run_steps(5);  // the next checkpoint differs
+  io::write_checkpoint(dir / "next.bin", sim, state);
+  const std::uintmax_t next = fs::file_size(dir / "next.bin");
+  for (const std::uintmax_t limit : {std::uintmax_t{0}, std::uintmax_t{20}, std::uintmax_t{4096},
+                                     next / 2, next - 8, next - 1}) {
+    SCOPED_TRACE(::testing::Message() << "killed after " << limit << " of " << next << " bytes");
+    const int status = write_killed_after(limit, file, sim, state);
+    // Killed: a write went past the limit.
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "status " << status;
+    EXPECT_TRUE(testing_support::slurp(file) == last) << "the last checkpoint was changed";
+    EXPECT_EQ(io::read_checkpoint(file).sim->step_count(), 0);
+    // The write was going to the temporary file, which the kill cut at the limit.
+    ASSERT_TRUE(fs::exists(tmp));
+    EXPECT_EQ(fs::file_size(tmp), limit);
+    EXPECT_THROW(io::read_checkpoint(tmp), InputError);
   }
+  // Given room, the child writes the whole of the next one, which then loads.
+  EXPECT_EQ(WEXITSTATUS(write_killed_after(std::uintmax_t{1} << 40, file, sim, state)), 12);
+  EXPECT_FALSE(fs::exists(tmp));
+  EXPECT_EQ(io::read_checkpoint(file).sim->step_count(), 5);
 }
 
 }  // namespace

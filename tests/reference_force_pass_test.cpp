@@ -86,9 +86,9 @@ double worst_relative(const std::vector<Vec3>& engine, const std::vector<Vec3>& 
 // the same formulas in another order (pair order against id order, u_i - u_j - image velocity
 // against u_i - (u_j + image velocity), the batched logarithm against std::log), is a few times
 // 1e-16. Measured (this test's output, `build/tests/densa_tests
-// --gtest_filter='ReferenceForcePass.*'`): forces 1.6e-16, torques 5.9e-17, springs 7.0e-17,
+// --gtest_filter='ReferenceForcePass.*'`): forces 4.4e-17, torques 4.7e-17, springs 4.7e-17,
 // the same with 1 and 2 threads, with and without the pair detail. Errors put into the engine
-// on purpose show here as: a torque of the wrong sign 1.7e-2; the image velocity of a pair
+// on purpose show here as: a torque of the wrong sign 1.9e-2; the image velocity of a pair
 // through the sheared boundary left out 1.2e-3 (forces); lever arms a_i, a_j instead of l_i, l_j
 // 8.6e-6 (forces); a Coulomb limit 1.001 mu_p k_n delta 3.7e-9 (forces).
 constexpr double kTolerance = 1e-13;

@@ -313,7 +313,9 @@ std::vector<const toml::table*> tables_at(const toml::table& sweep, const char* 
 }
 
 void read_slurm(const toml::table& t, const std::string& file, SlurmOptions& s) {
-  for (const auto& [k, v] : t) {
+  for (const auto& [k, node] : t) {
+    // A reference of its own: a lambda may not capture a structured binding (clang 14).
+    const toml::node& v = node;
     const std::string name(k.str());
     const std::string where = at(file, v);
     auto text = [&]() {

@@ -178,7 +178,21 @@ int write_killed_after(std::uintmax_t limit, const fs::path& file, const engine:
 // The kill leaves the write's temporary file cut at that byte, and the last checkpoint as it
 // was, byte for byte: still the one that loads. Killed before the first byte, in the header,
 // after a page, halfway, in the last word and before the last byte.
+// ThreadSanitizer defers a signal's handler to its own safe points: the write past the limit
+// then fails with EFBIG and throws before the SIGKILL arrives, which is not the kill this test
+// makes. It runs in the plain and the ASan builds.
+#if defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define DENSA_DEFERRED_SIGNALS 1
+#endif
+#endif
+#if defined(__SANITIZE_THREAD__)
+#define DENSA_DEFERRED_SIGNALS 1
+#endif
 TEST(Checkpoint, KillDuringWriteLeavesTheLastCheckpoint) {
+#ifdef DENSA_DEFERRED_SIGNALS
+  GTEST_SKIP() << "ThreadSanitizer defers signal handlers";
+#endif
   engine::Parameters p = active_params();
   p.system.n = 2000;
   p.system.phi = 0.4;

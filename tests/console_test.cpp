@@ -37,6 +37,15 @@ std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
+// What densa itself printed: without the banner an OpenMP tool writes to stderr of its own
+// (LLVM Archer's, under the ThreadSanitizer stage of .ci/run), which log.txt cannot hold.
+std::string densa_printed(const std::string& output) {
+  std::string out;
+  for (const auto& l : lines_of(output))
+    if (l.rfind("Archer detected OpenMP application", 0) != 0) out += l + "\n";
+  return out;
+}
+
 TEST(Console, ThermoCsvAndTheConsoleHaveAStepColumn) {
   testing_support::ScratchDir scratch("densa_console_");
   const fs::path out = scratch.path / "out";
@@ -65,10 +74,10 @@ TEST(Console, LogTxtHoldsWhatTheConsolePrintedAndAResumeAddsToIt) {
   const auto run = run_densa("run " + config(scratch.path, 0.002).string() + " --out " +
                              out.string() + " --threads 1");
   ASSERT_EQ(run.code, 0) << run.output;
-  EXPECT_EQ(read_file(out / "log.txt"), run.output);
+  EXPECT_EQ(read_file(out / "log.txt"), densa_printed(run.output));
   const auto resume = run_densa("resume " + out.string() + " --strain 0.003 --threads 1");
   ASSERT_EQ(resume.code, 0) << resume.output;
-  EXPECT_EQ(read_file(out / "log.txt"), run.output + resume.output);
+  EXPECT_EQ(read_file(out / "log.txt"), densa_printed(run.output + resume.output));
   EXPECT_NE(resume.output.find("resumed at step 1000"), std::string::npos) << resume.output;
 }
 

@@ -101,7 +101,7 @@ def main():
     check(drawn > 0.05, "only {:.1%} of the screenshot differs from the background".format(
         drawn))
 
-    # The state file, loaded into this session, holds what the script set up.
+    # The state file, loaded into this pvpython process, holds what the script set up.
     LoadState(state, DataDirectory=run_dir, OnlyUseFilesInDataDirectory=True)
     names = sorted(k[0] for k in GetSources())
     for reader in ("particles.pvd", "contacts.pvd", "box.pvd"):

@@ -119,18 +119,6 @@ TEST(Activity, TumbleClocksInTheStoreGiveTheStatelessDirections) {
   }
 }
 
-std::vector<testing_support::Sphere> dilute_lattice(int per_side, double spacing) {
-  std::vector<testing_support::Sphere> s;
-  for (int i = 0; i < per_side; ++i)
-    for (int j = 0; j < per_side; ++j)
-      for (int k = 0; k < per_side; ++k) {
-        testing_support::Sphere sp;
-        sp.position = {(i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing};
-        s.push_back(sp);
-      }
-  return s;
-}
-
 engine::Parameters free_swimmers() {
   engine::Parameters p;
   p.shear.rate = 0.0;
@@ -146,7 +134,7 @@ engine::Parameters free_swimmers() {
 TEST(Activity, LoneActiveSphereReachesTheStokesSpeed) {
   engine::Parameters p = free_swimmers();
   p.active.persistence = 1e6;
-  auto spheres = dilute_lattice(1, 10.0);
+  auto spheres = testing_support::cubic_lattice(1, 10.0);
   auto sim = testing_support::make_sim(p, spheres, 10.0);
   sim->particles().active[0] = 1;
   sim->run_steps(2000);
@@ -162,7 +150,7 @@ TEST(Activity, FreeRunAndTumbleIsBallisticThenDiffusive) {
   engine::Parameters p = free_swimmers();
   const int per_side = 10;
   const double spacing = 12.0, L = per_side * spacing;
-  auto sim = testing_support::make_sim(p, dilute_lattice(per_side, spacing), L);
+  auto sim = testing_support::make_sim(p, testing_support::cubic_lattice(per_side, spacing), L);
   for (auto& a : sim->particles().active) a = 1;
   sim->refresh();
   const std::size_t n = sim->particles().size();
@@ -215,7 +203,7 @@ TEST(Activity, SwitchesOnAtTheStartStrain) {
   p.active.start_strain = 0.01;  // t_on = 1
   p.run.dt = 1e-3;
   p.run.force = true;
-  auto spheres = dilute_lattice(2, 6.0);
+  auto spheres = testing_support::cubic_lattice(2, 6.0);
   for (auto& s : spheres) s.velocity = {p.shear.rate * s.position.y, 0, 0};
   for (auto& s : spheres) s.omega = {0, 0, -0.5 * p.shear.rate};
   auto sim = testing_support::make_sim(p, spheres, 12.0);

@@ -119,18 +119,6 @@ engine::Parameters free_swimmer_params(const std::string& clock) {
   return p;
 }
 
-std::vector<testing_support::Sphere> lattice(int per_side, double spacing) {
-  std::vector<testing_support::Sphere> s;
-  for (int i = 0; i < per_side; ++i)
-    for (int j = 0; j < per_side; ++j)
-      for (int k = 0; k < per_side; ++k) {
-        testing_support::Sphere sp;
-        sp.position = {(i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing};
-        s.push_back(sp);
-      }
-  return s;
-}
-
 // These runs are long and their results do not depend on the thread count: one thread, which a
 // loaded machine does not keep waiting for a second (restored at the end).
 struct OneThread {
@@ -169,7 +157,7 @@ const Measured& measured(const std::string& clock) {
   const engine::Parameters p = free_swimmer_params(clock);
   const int per_side = 7;
   const double spacing = 20.0, L = per_side * spacing;
-  auto sim = testing_support::make_sim(p, lattice(per_side, spacing), L);
+  auto sim = testing_support::make_sim(p, testing_support::cubic_lattice(per_side, spacing), L);
   for (auto& a : sim->particles().active) a = 1;
   sim->refresh();
   m.mass = sim->particles().mass[0];

@@ -19,6 +19,20 @@ struct Sphere {
   Vec3 external_force{};
 };
 
+// per_side³ unit spheres at rest on a simple cubic lattice of the given spacing, from
+// (spacing/2, spacing/2, spacing/2).
+inline std::vector<Sphere> cubic_lattice(int per_side, double spacing) {
+  std::vector<Sphere> s;
+  for (int i = 0; i < per_side; ++i)
+    for (int j = 0; j < per_side; ++j)
+      for (int k = 0; k < per_side; ++k) {
+        Sphere sp;
+        sp.position = {(i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing};
+        s.push_back(sp);
+      }
+  return s;
+}
+
 inline engine::ParticleStore make_store(const std::vector<Sphere>& spheres, double density) {
   engine::ParticleStore s;
   s.resize(spheres.size());

@@ -1,5 +1,5 @@
-// Evaluates every force of SPEC §1 for the current positions and (half-step) velocities, in one
-// parallel region:
+// Evaluates every force of docs/model.md ("Forces") for the current positions and (half-step)
+// velocities, in one parallel region:
 // 1. pair pass, over pairs (thread r takes the r-th of PairRanges' contiguous ranges):
 //    lubrication, contact + history. Each pair adds its force and torque, in pair order, to
 //    per-particle sums; the particles that two ranges share (PairRanges: "cut"), and every
@@ -33,7 +33,6 @@ namespace densa::engine {
 
 struct ForceStats {
   double max_overlap = 0.0;  // max delta / a' over contacts
-  std::int64_t worst_pair = -1;
   bool finite = true;
 };
 

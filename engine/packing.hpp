@@ -1,8 +1,15 @@
 // A reproducible random bidisperse packing at volume fraction phi (docs/model.md, "Dynamics").
-// Random centres, then the radii are grown in ten stages from phi = 0.2 to full size while a
-// FIRE minimisation of the harmonic overlap energy E = sum delta^2 / 2 removes the overlaps,
-// down to max delta/a' <= the tolerance (1e-3). Volume fractions above max_packing_phi, and a
-// packing that jams above the tolerance, are refused with an InputError.
+// Random centres from the seed, then the radii are grown in ten stages from phi = 0.2 to full
+// size (one stage, at full size, for phi <= 0.3). At each stage the overlaps are removed by FIRE
+// (the fast inertial relaxation engine of Bitzek et al., PRL 97, 170201, 2006: unit masses and
+// semi-implicit Euler steps from dt = 0.1; while the power F.v is positive the velocity is mixed
+// towards the force by alpha (from 0.1), and after more than 5 such iterations in a row dt grows
+// by 1.1 up to 0.5 and alpha shrinks by 0.99; when it is not, dt halves, alpha goes back to 0.1
+// and the velocities are zeroed; no move is longer than a tenth of the skin), minimising
+// the harmonic overlap energy E = sum delta^2 / 2: to 10 times the tolerance in at most 2000
+// iterations, and at the last stage to max delta/a' <= the tolerance (1e-3) in at most 20 000.
+// Volume fractions above max_packing_phi, and a packing that jams above the tolerance, are refused
+// with an InputError.
 #pragma once
 
 #include "engine/lees_edwards_box.hpp"

@@ -271,8 +271,8 @@ BENCHMARK(BM_ContactForce)->Apply(sizes);
 
 namespace {
 
-// The activity (SPEC §1 item 4) of the system's active particles, as the per-particle pass asks
-// for it each step: the run direction from each particle's clock, which draws a new direction
+// The activity (docs/model.md, "Forces") of the system's active particles, as the per-particle pass
+// asks for it each step: the run direction from each particle's clock, which draws a new direction
 // only at a tumble. Each iteration is one step later (dt / tau_p = 2e-3 runs), so about one
 // particle in 500 tumbles per iteration, as in the run.
 void BM_RunDirection(benchmark::State& state) {

@@ -1,5 +1,5 @@
 // Natural logarithms of a batch of doubles, two at a time: the lubrication resistances of a
-// batch of pairs need one each (SPEC §1 item 2), and the scalar log was 13 % of a step at
+// batch of pairs need one each (docs/model.md, "Forces"), and the scalar log was 13 % of a step at
 // N = 10^3 (docs/performance.md). On x86-64 with glibc this calls libmvec's 2-lane log
 // (_ZGVbN2v_log of the x86-64 vector function ABI, SSE4, max error 4 ulp per the glibc
 // manual; the result does not depend on the thread count); elsewhere std::log.

@@ -1,5 +1,5 @@
-// Stage 2 of the batched pair loop (engine/force_compute.cpp): for each pair of a batch, the
-// centre distance d = |r_ij|, 1/d and the lubrication resistances X_A, Y_A (SPEC §1 item 2),
+// Stage 2 of the batched pair loop (engine/pair_pass.cpp): for each pair of a batch, the centre
+// distance d = |r_ij|, 1/d and the lubrication resistances X_A, Y_A (docs/model.md, "Forces"),
 // without a branch on where the pair's gap lies.
 //
 // Why without a branch: whether a pair is in range, in the gap or at the floor h_min a' changes

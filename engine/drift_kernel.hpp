@@ -1,4 +1,4 @@
-// One particle's opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
+// One particle's opening half kick and drift of velocity Verlet (docs/model.md, "Dynamics"):
 //   u += dt/2 F/m,  w += dt/2 T/I,  r += dt u  (wrapped through the Lees–Edwards box, which
 //   counts the particle's images; m and I of the particle's size class),
 // and the non-affine displacement (u - rate y x) dt that the skin criterion adds up. Drift::run

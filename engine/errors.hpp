@@ -1,4 +1,4 @@
-// The two ways a run can fail, mapped to exit codes by the entry point (SPEC §3):
+// The two ways a run can fail, mapped to exit codes by the entry point (README, "Running"):
 // InputError -> 2 (bad config, CLI, unreadable file), PhysicsError -> 3 (NaN, explosion).
 #pragma once
 

@@ -50,7 +50,7 @@ void ForceCompute::prepare(const ParticleStore& p, const PairList& pairs) {
 }
 
 void ForceCompute::refresh_constants(const ParticleStore& p) {
-  // One radius, mass and inertia per size class (the bidisperse model of SPEC §1): the pair
+  // One radius, mass and inertia per size class (docs/model.md, "Particles and flow"): the pair
   // table depends on the radii, the passes over particles read all three per class.
   classes_ = size_classes_of(p);
   for (int a = 0; a < 2; ++a)

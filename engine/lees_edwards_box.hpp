@@ -1,8 +1,8 @@
-// The sheared periodic box (SPEC §1 "Flow"). The image of the box above (y + L) is displaced by
-// +offset in x and moves with +shear_rate*L in x. Every pair computation, the stress and the
-// writers take their images from these functions; the neighbour search takes each neighbour
-// cell's image from the cell grid and applies it with minimum_image's own subtractions
-// (CellList::candidate_runs), so the same separation to the bit.
+// The sheared periodic box (docs/model.md, "Particles and flow"). The image of the box above
+// (y + L) is displaced by +offset in x and moves with +shear_rate*L in x. Every pair computation,
+// the stress and the writers take their images from these functions; the neighbour search takes
+// each neighbour cell's image from the cell grid and applies it with minimum_image's own
+// subtractions (CellList::candidate_runs), so the same separation to the bit.
 #pragma once
 
 #include <cmath>
@@ -94,7 +94,7 @@ class LeesEdwardsBox {
             r.z + image.z * length_};
   }
 
-  // Background flow U(r) = rate * y x, vorticity Omega = -rate/2 z (SPEC §1).
+  // Background flow U(r) = rate * y x, vorticity Omega = -rate/2 z (docs/model.md).
   Vec3 flow_velocity(const Vec3& r) const { return {shear_rate_ * r.y, 0.0, 0.0}; }
   Vec3 flow_vorticity() const { return {0.0, 0.0, -0.5 * shear_rate_}; }
 

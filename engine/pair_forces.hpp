@@ -30,7 +30,7 @@ enum PairState : std::uint8_t {
 
 struct PairSum {
   Vec3 force;        // on i (contact + lubrication); -force on j
-  Vec3 torque_unit;  // T_i = a_i * this, T_j = a_j * this (SPEC §1 torques)
+  Vec3 torque_unit;  // T_i = a_i * this, T_j = a_j * this (docs/model.md, "Forces")
 };
 
 struct PairForces {

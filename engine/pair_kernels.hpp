@@ -1,13 +1,14 @@
 // The pair physics as pure kernels over parameter structs (STYLE: LAMMPS granular sub-models,
-// HOOMD evaluators). The loop over pairs lives once, in engine/force_compute.cpp.
+// HOOMD evaluators). The loop over pairs lives once, in engine/pair_pass.cpp.
 //
-// Geometry for a pair (SPEC §1 "Forces"): n = (r_i - r_j)/|r_i - r_j| points from j to i,
+// Geometry for a pair (docs/model.md, "Forces"): n = (r_i - r_j)/|r_i - r_j| points from j to i,
 // h = |r_ij| - a_i - a_j, a' = min(a_i, a_j). The relative velocity of the surface points is
 //   du = u_i - u_j - (l_i w_i + l_j w_j) x n,
 // with lever arms l_i = a_i d/(a_i+a_j), l_j = a_j d/(a_i+a_j) (d = |r_ij|, l_i + l_j = d).
-// At contact (d = a_i + a_j) these are the SPEC's arms a_i, a_j; for d != a_i + a_j they put
+// At contact (d = a_i + a_j) these are the radii a_i, a_j; for d != a_i + a_j they put
 // both surface points at the same point of the centre line, which makes du exactly zero for a
-// rigid rotation of the pair (objectivity) and makes the pair torques conserve angular momentum.
+// rigid rotation of the pair (objectivity) and makes the pair torques conserve angular momentum
+// (docs/model.md, "The lever arms l_i, l_j").
 // Torques from a tangential force F_t acting on i: T_i = -l_i n x F_t, T_j = -l_j n x F_t.
 #pragma once
 
@@ -17,7 +18,7 @@
 
 namespace densa::engine {
 
-// ---- Lubrication model (SPEC §1 item 2) ---------------------------------------------------
+// ---- Lubrication model (docs/model.md, "Forces") ------------------------------------------
 struct LubricationModel {
   double viscosity = 0.1;
   double h_cut = 0.5;   // in units of a'
@@ -117,7 +118,7 @@ inline Vec3 surface_velocity_difference(const PairGeometry& g, const Vec3& du_li
   return du_lin - cross(g.arm_i * wi + g.arm_j * wj, g.n);
 }
 
-// ---- Lubrication (SPEC §1 item 2) ---------------------------------------------------------
+// ---- Lubrication (docs/model.md, "Forces") ------------------------------------------------
 struct LubricationForce {
   Vec3 squeeze;  // on i
   Vec3 shear;    // on i (tangential: makes the torques)
@@ -169,7 +170,7 @@ inline bool lubrication_force(const PairConstants& c, const PairGeometry& g, con
   return true;
 }
 
-// ---- Contact (SPEC §1 item 3) -------------------------------------------------------------
+// ---- Contact (docs/model.md, "Forces") ----------------------------------------------------
 struct ContactModel {
   double kn = 1e4;
   double kt = 1e4;

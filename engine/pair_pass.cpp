@@ -27,11 +27,11 @@ constexpr std::size_t kPairBatch = 32;
 // 1.08-1.15 times as fast at 10^5 and 10^6, thirteenth session; at N <= 10^4 the prefetches
 // only cost instructions, 2-6 %).
 constexpr std::size_t kPrefetchAhead = 64;
-// The pair loop (SPEC §1 items 2 and 3). With lubrication, batch by batch in three stages:
-// images and squared distances; square roots, 1/d and the lubrication resistances
-// (independent across the batch, so their latencies overlap); the forces. The same arithmetic
-// as one pair at a time, so the same bits. Everything it reads repeatedly is a local copy or a
-// raw pointer, so the compiler keeps it in registers across the byte-sized state stores.
+// The pair loop (docs/model.md, "Forces": lubrication and contact). With lubrication, batch by
+// batch in three stages: images and squared distances; square roots, 1/d and the lubrication
+// resistances (independent across the batch, so their latencies overlap); the forces. The same
+// arithmetic as one pair at a time, so the same bits. Everything it reads repeatedly is a local
+// copy or a raw pointer, so the compiler keeps it in registers across the byte-sized state stores.
 // Thread t takes ranges t, t + T, ... of PairRanges (one each when the team is complete).
 template <bool kLubrication, bool kDetail>
 void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdwardsBox& box_ref,
@@ -60,8 +60,8 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
   PairSum* particle_sum = particle_sum_.data();
   const std::uint8_t* cuts = ranges_.pair_cuts();
   // The pair's share of its particles' sums (force on i, torque per unit radius: T_i = a_i tu,
-  // T_j = a_j tu, SPEC §1 torques): into the per-particle sums, in pair order; as the pair's
-  // record on a detail step, and when it lies beyond a cut particle's home range.
+  // T_j = a_j tu, docs/model.md, "Forces"): into the per-particle sums, in pair order; as the
+  // pair's record on a detail step, and when it lies beyond a cut particle's home range.
   auto deposit = [&](std::size_t k, std::uint32_t i, std::uint32_t j, const PairSum& s)
       __attribute__((always_inline)) {
     if constexpr (kDetail) {
@@ -182,9 +182,9 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
           y_image[q] = img.y_image;
           d2[q] = norm2(img.r);
         }
-        // 2. d, 1/d and the lubrication resistances X_A, Y_A (SPEC §1 item 2) of pairs in range,
-        // without a branch on the regime (engine/batch_resistances.hpp); the logarithms of Y_A
-        // two at a time (log_batch)
+        // 2. d, 1/d and the lubrication resistances X_A, Y_A (docs/model.md, "Forces") of pairs in
+        // range, without a branch on the regime (engine/batch_resistances.hpp); the logarithms of
+        // Y_A two at a time (log_batch)
         double log_arg[kPairBatch + 1], log_val[kPairBatch + 1];
         std::uint32_t log_of[kPairBatch + 1];
         const std::size_t n_log =

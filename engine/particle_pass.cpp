@@ -122,7 +122,8 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
       }
       const int cls = type[i] & 1;
       t *= radius_of[cls];
-      // Stokes drag F = 6 pi eta a (U(r) - u), T = 8 pi eta a^3 (Omega - w)  (SPEC §1 item 1)
+      // Stokes drag F = 6 pi eta a (U(r) - u), T = 8 pi eta a^3 (Omega - w) (docs/model.md,
+      // "Forces").
       f += drag_of[cls] * (box.flow_velocity(p.position[i]) - p.velocity[i]);
       t += rotational_drag_of[cls] * (vorticity - p.omega[i]);
       // Activity F_a (e_i - <e>), <e> = 0 unless the net active force is zeroed (docs/model.md,
@@ -136,7 +137,7 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
       p.torque[i] = t;
       const bool force_finite = std::isfinite(f.x + f.y + f.z + t.x + t.y + t.z);
       thread_finite &= force_finite;
-      // Closing half kick of velocity Verlet (SPEC §1 "Dynamics"), while f and t are at hand.
+      // Closing half kick of velocity Verlet (docs/model.md, "Dynamics"), with f and t at hand.
       // (A particle whose force is not a number stays where the step leaves it, for the health
       // check's diagnostic.)
       if (next_drift && force_finite) {

@@ -12,8 +12,9 @@
 
 namespace densa::engine {
 
-// A sphere's mass m = 4/3 pi rho a^3 and moment of inertia I = 2/5 m a^2 (SPEC §1): what the
-// packing gives every particle and what a checkpoint's masses are checked against.
+// A sphere's mass m = 4/3 pi rho a^3 and moment of inertia I = 2/5 m a^2
+// (docs/model.md, "Particles and flow"): what the packing gives every particle and what a
+// checkpoint's masses are checked against.
 inline double sphere_mass(double density, double a) {
   return 4.0 / 3.0 * M_PI * density * a * a * a;
 }

@@ -374,7 +374,7 @@ void Simulation::advance(bool fuse_next) {
     open_next_step();
     evaluate_forces(half, pair_detail_, dt_);
   } else {
-    // Opening half kick and drift of velocity Verlet (SPEC §1 "Dynamics"):
+    // Opening half kick and drift of velocity Verlet (docs/model.md, "Dynamics"):
     // u += dt/2 F/m, w += dt/2 T/I, r += dt u. Run by the force pass's threads in its parallel
     // region, before the pair pass (engine/drift.hpp): one region per step.
     forces_.prepare(p, pairs_);  // the masses, for a store just restored

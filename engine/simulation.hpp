@@ -1,6 +1,6 @@
 // The system and its time stepping: particle store, Lees–Edwards box, pair list, forces,
 // activity. One step is velocity-Verlet with the velocity-dependent forces evaluated at the
-// half-step velocities (SPEC §1 "Dynamics"):
+// half-step velocities (docs/model.md, "Dynamics"):
 //   u(n+1/2) = u(n) + dt/2 F(n)/m,         w(n+1/2) = w(n) + dt/2 T(n)/I
 //   r(n+1)   = r(n) + dt u(n+1/2)           (wrapped through the Lees–Edwards box)
 //   F(n+1)   = F(r(n+1), u(n+1/2), w(n+1/2), t(n+1))
@@ -26,8 +26,8 @@ class Simulation {
   // Builds the packing and the initial state (affine velocities, rotation with the fluid).
   // Throws InputError for impossible parameters (see validate()).
   explicit Simulation(const Parameters& p);
-  // For tests and checkpoints: an empty simulation to be filled by hand; call
-  // finish_setup() afterwards.
+  // For tests and checkpoints: a simulation of the given particles (every field filled by the
+  // caller) in a box of side box_length; call refresh() before stepping.
   Simulation(const Parameters& p, ParticleStore particles, double box_length);
 
   static void validate(const Parameters& p);  // InputError naming the key

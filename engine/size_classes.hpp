@@ -1,6 +1,7 @@
-// The two size classes of the bidisperse model (SPEC §1): one radius, mass and moment of inertia
-// per class (type & 1), taken from the store. The passes over particles read these few values
-// instead of three per-particle arrays, and compute dt/2m, dt/2I and the drag coefficients once
+// The two size classes of the bidisperse model (docs/model.md, "Particles and flow"): one
+// radius, mass and moment of inertia per class (type & 1), taken from the store. The passes
+// over particles read these few values instead of three per-particle arrays, and compute
+// dt/2m, dt/2I and the drag coefficients once
 // per pass instead of dividing per particle (docs/performance.md, seventeenth session: the
 // divisions saved more than the bytes).
 #pragma once

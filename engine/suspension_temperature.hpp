@@ -1,8 +1,8 @@
-// Suspension temperature (SPEC §2): Theta_s = eta_f du / (a P). The box is cut into n_b^3
-// blocks; du is the RMS deviation of the particles' non-affine velocities u_i - rate y_i x from
-// their block's mean non-affine velocity; Theta_s averages du over blocks holding >= 2
-// particles (a = a_s; P the box pressure). Undefined (NaN) when P <= 0 or when no block holds
-// two particles.
+// Suspension temperature (docs/model.md, "Stress and observables"): Theta_s = eta_f du / (a P).
+// The box is cut into n_b^3 blocks; du is the RMS deviation of the particles' non-affine
+// velocities u_i - rate y_i x from their block's mean non-affine velocity; Theta_s averages du
+// over blocks holding >= 2 particles (a = a_s; P the box pressure). Undefined (NaN) when P <= 0 or
+// when no block holds two particles.
 #pragma once
 
 #include <limits>

@@ -1,4 +1,5 @@
-// One row of thermo output: the rheology and microstructure of SPEC §2 for the current state.
+// One row of thermo output: the rheology and microstructure of docs/model.md ("Stress and
+// observables") for the current state.
 //   eta_r = 1 + (sigma^c + sigma^h + sigma^d)_xy / (eta_f rate), eta_r_contact = sigma^c_xy/(eta_f
 //   rate), eta_r_hydro = (sigma^h + sigma^d)_xy/(eta_f rate) (lubrication + drag);
 //   sigma_xy = eta_f rate eta_r (total shear stress); P = -tr(sigma^c + sigma^h)/3;

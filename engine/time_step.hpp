@@ -1,4 +1,4 @@
-// The default time step and the stability limit, from the parameters (SPEC §1 "Dynamics").
+// The default time step and the stability limit, from the parameters (docs/model.md, "Dynamics").
 //
 // Time scales (m_eff = m_s/2, the reduced mass of two small spheres):
 //   contact      t_c   = pi sqrt(m_eff / k_n)                (half-period of a Hookean collision)

@@ -1,4 +1,5 @@
-// Velocity correlation of the non-affine velocities (SPEC §2, the paper's Fig. 3(c)):
+// Velocity correlation of the non-affine velocities (docs/model.md, "Stress and observables"; the
+// paper's Fig. 3(c)):
 //   c(r) = sum_{i != j} u_i . u_j delta(|r_ij| - r) / sum_{i != j} delta(|r_ij| - r),
 // with u_i taken relative to the instantaneous box mean of the non-affine velocities,
 // binned in r up to L/2 (Lees–Edwards minimum image), accumulated over samples; and its

@@ -1,9 +1,9 @@
-// checkpoint.bin (SPEC §3): everything needed to continue a run bitwise — every particle field
-// in its current order (with the unwrapping's image counts, the non-affine displacement and the
-// run-and-tumble clocks: each run's index, the Poisson clock's end of the run, the run's
-// origin), the pair list with its contact history, the clock (time, step, Lees–Edwards offset
-// follows from the strain), the neighbour-build bookkeeping, the analysis accumulators and the
-// config as run. The random streams are counter-based (engine/counter_rng.hpp): their whole
+// checkpoint.bin (README, "Stopping and resuming"): everything needed to continue a run bitwise —
+// every particle field in its current order (with the unwrapping's image counts, the non-affine
+// displacement and the run-and-tumble clocks: each run's index, the Poisson clock's end of the run,
+// the run's origin), the pair list with its contact history, the clock (time, step, Lees–Edwards
+// offset follows from the strain), the neighbour-build bookkeeping, the analysis accumulators and
+// the config as run. The random streams are counter-based (engine/counter_rng.hpp): their whole
 // state is the seed (in the config) and the clock.
 //
 // Format version 2. A version 1 file (no unwrapping, no clocks, no active.clock or

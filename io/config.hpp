@@ -1,6 +1,6 @@
-// The TOML configuration (SPEC §3): every key has a default (engine/parameters.hpp), unknown
-// or ill-typed keys are InputErrors naming the key and the line. `--set section.key=value`
-// overrides are parsed as TOML values (a bare word is taken as a string).
+// The TOML configuration (README, "Configuration"): every key has a default
+// (engine/parameters.hpp), unknown or ill-typed keys are InputErrors naming the key and the line.
+// `--set section.key=value` overrides are parsed as TOML values (a bare word is taken as a string).
 #pragma once
 
 #include <nlohmann/json.hpp>

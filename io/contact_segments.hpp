@@ -1,5 +1,5 @@
-// Turns a contact list into drawable segments that never span the box (SPEC §3, STYLE
-// "ParaView users expect"): a pair across a periodic or Lees–Edwards boundary becomes two
+// Turns a contact list into drawable segments that never span the box (docs/paraview.md, "The
+// periodic picture"): a pair across a periodic or Lees–Edwards boundary becomes two
 // half-segments, each from a centre towards the other's image. Used by the VTK writer and the
 // renderer so both draw the same network.
 #pragma once

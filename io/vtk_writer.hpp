@@ -1,5 +1,5 @@
-// VTK output for ParaView (SPEC §3, STYLE "ParaView users expect"): one .vtu writer per kind
-// of output and the series facade the run loop uses.
+// VTK output for ParaView (README, "Open it in ParaView"; docs/paraview.md): one .vtu writer
+// per kind of output and the series facade the run loop uses.
 //
 //   particles_NNNNNN.vtu  one VTK_VERTEX per particle, point arrays (docs/paraview.md)
 //   contacts_NNNNNN.vtu   one VTK_LINE per io::contact_segments segment (a pair across a

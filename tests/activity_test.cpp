@@ -1,5 +1,6 @@
-// Run-and-tumble activity (SPEC §1 item 4): terminal speed, ballistic and diffusive mean-squared
-// displacement, the active fraction, isotropy, the start strain and the phase options.
+// Run-and-tumble activity (docs/model.md, "Forces" and "Activity"): terminal speed, ballistic and
+// diffusive mean-squared displacement, the active fraction, isotropy, the start strain and the
+// phase options.
 #include <gtest/gtest.h>
 
 #include "engine/activity.hpp"

@@ -1,6 +1,6 @@
 // The batch logarithm of the pair loop (engine/batch_log.hpp) against std::log, and the
 // lubrication the pair loop applies, with its logarithms taken in batches, against the
-// one-pair kernel (SPEC §1 item 2).
+// one-pair kernel (docs/model.md, "Forces").
 #include <gtest/gtest.h>
 
 #include <cmath>

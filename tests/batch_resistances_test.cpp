@@ -1,6 +1,6 @@
 // Stage 2 of the batched pair loop (engine/batch_resistances.hpp), two pairs at a time without
-// a branch, against the one-pair kernel lubrication_regime (SPEC §1 item 2): the same bits for
-// every pair, whatever the batch length and wherever the gaps lie.
+// a branch, against the one-pair kernel lubrication_regime (docs/model.md, "Forces"): the same bits
+// for every pair, whatever the batch length and wherever the gaps lie.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// The command-line contract (SPEC §3): exit codes, messages naming the problem, nothing written
-// on bad input, a diagnostic and the earlier output kept after a physical failure.
+// The command-line contract (README, "Running"): exit codes, messages naming the problem, nothing
+// written on bad input, a diagnostic and the earlier output kept after a physical failure.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 

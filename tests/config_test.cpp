@@ -1,4 +1,5 @@
-// The TOML config (SPEC §3): defaults, overrides, and errors naming the key and the line.
+// The TOML config (README, "Configuration"): defaults, overrides, and errors naming the key and the
+// line.
 #include <gtest/gtest.h>
 
 #include "engine/errors.hpp"

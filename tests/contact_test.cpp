@@ -1,4 +1,4 @@
-// Contact (SPEC §1 item 3): Hookean collisions (contact time, restitution with and without
+// Contact (docs/model.md, "Forces"): Hookean collisions (contact time, restitution with and without
 // lubrication), the Coulomb limit, the tangential history kept in the tangent plane, and the
 // pair-force properties.
 #include <gtest/gtest.h>

@@ -1,5 +1,6 @@
 // Results do not depend on the number of threads: the same seed gives bitwise the same run
-// with 1 and 2 threads (SPEC §4: per-pair arrays, fixed-order per-particle sums, counter RNG).
+// with 1 and 2 threads (ARCHITECTURE.md, "Determinism": per-pair arrays, fixed-order per-particle
+// sums, counter RNG).
 #include <gtest/gtest.h>
 #include <omp.h>
 

@@ -1,5 +1,5 @@
-// Stokes drag (SPEC §1 item 1): terminal velocity under a constant force and the exponential
-// relaxation of a spinning sphere.
+// Stokes drag (docs/model.md, "Forces"): terminal velocity under a constant force and the
+// exponential relaxation of a spinning sphere.
 #include <gtest/gtest.h>
 
 #include "tests/test_helpers.hpp"

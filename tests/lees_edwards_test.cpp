@@ -1,6 +1,6 @@
-// Lees–Edwards box (SPEC §1 "Flow"): offset 0 and L are plain periodic, the minimum image
-// matches a brute-force search over images, velocity jumps across the y boundary, and a
-// particle crossing the boundary keeps its non-affine velocity.
+// Lees–Edwards box (docs/model.md, "Particles and flow"): offset 0 and L are plain periodic, the
+// minimum image matches a brute-force search over images, velocity jumps across the y boundary, and
+// a particle crossing the boundary keeps its non-affine velocity.
 #include <gtest/gtest.h>
 
 #include <random>

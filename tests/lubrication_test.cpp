@@ -1,7 +1,7 @@
-// Lubrication (SPEC §1 item 2): the shear term of equal spheres by hand (unequal radii against
-// Jeffrey & Onishi: tests/lubrication_jeffrey_onishi_test.cpp), the approach of two spheres under a
-// constant force against the analytic integral, and the properties every pair force must have
-// (momentum, objectivity, dissipation).
+// Lubrication (docs/model.md, "Forces"): the shear term of equal spheres by hand (unequal radii
+// against Jeffrey & Onishi: tests/lubrication_jeffrey_onishi_test.cpp), the approach of two spheres
+// under a constant force against the analytic integral, and the properties every pair force must
+// have (momentum, objectivity, dissipation).
 #include <gtest/gtest.h>
 
 #include <random>

@@ -33,7 +33,7 @@ TEST(SizeClasses, AreTheStoresValuesPerClass) {
   EXPECT_EQ(c.mass[1], s.mass[1]);
   EXPECT_EQ(c.inertia[0], s.inertia[2]);
   EXPECT_EQ(c.inertia[1], s.inertia[1]);
-  // m = 4/3 pi rho a^3, I = 2/5 m a^2 (SPEC §1)
+  // m = 4/3 pi rho a^3, I = 2/5 m a^2 (docs/model.md, "Particles and flow")
   EXPECT_DOUBLE_EQ(c.mass[1], 4.0 / 3.0 * M_PI * 2.0 * 1.4 * 1.4 * 1.4);
   EXPECT_DOUBLE_EQ(c.inertia[1], 0.4 * c.mass[1] * 1.4 * 1.4);
 }

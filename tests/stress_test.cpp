@@ -1,4 +1,5 @@
-// Stress (SPEC §2) of hand-built configurations against hand computations.
+// Stress (docs/model.md, "Stress and observables") of hand-built configurations against hand
+// computations.
 #include <gtest/gtest.h>
 
 #include "engine/stress.hpp"
@@ -53,7 +54,7 @@ TEST(Stress, PairAcrossTheShearedBoundaryUsesTheMinimumImage) {
 }
 
 TEST(Stress, DragStressletGivesTheEinsteinViscosity) {
-  // No pairs: eta_r = 1 + (5/2) phi exactly (the one-body stresslet of SPEC §2).
+  // No pairs: eta_r = 1 + (5/2) phi exactly (the one-body stresslet, docs/model.md).
   engine::Parameters p;
   p.lubrication.enabled = false;
   std::vector<testing_support::Sphere> s(3);

@@ -1,5 +1,5 @@
-// The stress of SPEC §2 on hand-built configurations of unequal spheres, against virials computed
-// by hand (docs/model.md, "Stress and observables"): component [a][b] = -(1/V) sum r_a F_b, with
+// The stress (docs/model.md, "Stress and observables") on hand-built configurations of unequal
+// spheres, against virials computed by hand: component [a][b] = -(1/V) sum r_a F_b, with
 // r the separation from j to i and F the pair force on i; and the one-body stresslet
 // (1/V) sum (20/3) pi eta a^3 E.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The default time step and its stability limit (SPEC §1 "Dynamics", engine/time_step.hpp).
+// The default time step and its stability limit (docs/model.md, "Dynamics"; engine/time_step.hpp).
 #include <gtest/gtest.h>
 
 #include "engine/errors.hpp"

@@ -1,5 +1,5 @@
 // densa — sheared dense suspensions of frictional, active spheres. The entry point only parses
-// the command line and maps errors to exit codes (README "Exit codes"); the work is in
+// the command line and maps errors to exit codes (README, "Running"); the work is in
 // app/commands.cpp.
 #include <CLI/CLI.hpp>
 #include <iostream>

@@ -5,10 +5,12 @@
 // Why without a branch: whether a pair is in range, in the gap or at the floor h_min a' changes
 // from pair to pair with no pattern a predictor can learn, except by remembering the whole list.
 // At N = 10^3 it does remember it from one step to the next (about 5000 pairs); from N ~ 10^4 on
-// it cannot, and without these branches the pair pass takes 0.78 of its time there
-// (docs/performance.md, seventh session). Two pairs at a time with SSE2 masks, the same
-// operations as lubrication_regime() on each lane (h = d - (a_i + a_j); X_A = (X_A h) / h in
-// the gap, X_A(h_min a') and Y_A(h_min a') at the floor), so the same bits.
+// it cannot, and without these branches the pair pass takes 0.78 of its time there (at
+// N = 10^4-10^5; densa_microbench --benchmark_filter='BM_Step/full/1000/56|TenSystems' shows
+// what the remaining branches cost; docs/performance.md, "The pair pass"). Two pairs at a time
+// with SSE2 masks, the same operations as lubrication_regime() on each lane
+// (h = d - (a_i + a_j); X_A = (X_A h) / h in the gap, X_A(h_min a') and Y_A(h_min a') at the
+// floor), so the same bits.
 #pragma once
 
 #include <cmath>

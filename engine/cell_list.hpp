@@ -67,8 +67,9 @@ class CellList {
 
  private:
   int wrap_index(int c) const { return ((c % nc_) + nc_) % nc_; }
-  // c in [-nc_, 2 nc_), as a neighbour's coordinate is: no division (two of them for each of the
-  // 27 cells were 18 % of a neighbour search, nineteenth session).
+  // c in [-nc_, 2 nc_), as a neighbour's coordinate is: no division (wrap_index's two for each
+  // of the 27 cells take 18 % of a neighbour search: perf record of densa_microbench
+  // --benchmark_filter=BM_NeighborRebuild).
   int wrap_near(int c) const { return c < 0 ? c + nc_ : (c >= nc_ ? c - nc_ : c); }
   // c as wrapped + image * nc_ (wrapped in [0, nc_)): the image by comparisons for c in
   // [-nc_, 2 nc_), as a neighbour's raw coordinate is, by division otherwise.

@@ -10,8 +10,10 @@
 // of its own (threads x buckets); a scan over the buckets, each thread a share of
 // them, gives every thread its places in each bucket, after those of the threads before it,
 // which hold earlier items; the threads then write their entries there. (Serial, these passes
-// and the neighbour build's other serial loops took about 30 % of a 2-thread rebuild at
-// N = 10^5, while the other thread waited: docs/performance.md, nineteenth session.)
+// and the neighbour build's other serial loops take about 30 % of a 2-thread rebuild at
+// N = 10^5 while the other thread waits; run on every thread, they take a 2-thread rebuild to
+// 0.90-0.94 of that time: densa_microbench --benchmark_filter=BM_NeighborRebuild;
+// docs/performance.md, "The neighbour list".)
 #pragma once
 
 #include <omp.h>
@@ -26,8 +28,8 @@
 namespace densa::engine {
 
 // `rows` is the caller's, kept from one sort to the next (threads x buckets + threads values):
-// a rebuild then allocates nothing once it has run at its size (twenty-second session: each
-// build mapped, faulted in and unmapped its temporaries, engine/huge_pages.hpp).
+// a rebuild then allocates nothing once it has run at its size (a rebuild that allocates them
+// maps, faults in and unmaps them, engine/huge_pages.hpp; PairList::BuildScratch).
 template <class Entries>
 void counting_sort(std::size_t items, std::size_t buckets, std::size_t entries_total,
                    Entries&& entries, std::vector<std::uint32_t>& start,

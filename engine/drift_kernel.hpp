@@ -4,8 +4,9 @@
 // and the non-affine displacement (u - rate y x) dt that the skin criterion adds up. Drift::run
 // applies it to every particle before a step's pair pass; inside a batch of steps
 // (Simulation::run_steps) the particle pass of one step applies it to each particle right after
-// that particle's closing half kick, for the next step (docs/performance.md, twenty-fourth
-// session). The same arithmetic in the same order either way, so the same bits.
+// that particle's closing half kick, for the next step (1.01-1.03 times as fast, N = 10^3 to
+// 10^6, bench/compare_builds.sh; docs/performance.md, "The passes over particles"). The same
+// arithmetic in the same order either way, so the same bits.
 #pragma once
 
 #include <algorithm>

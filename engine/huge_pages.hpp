@@ -1,5 +1,5 @@
 // Transparent huge pages for the large per-particle and per-pair arrays (docs/performance.md,
-// tenth session: +2.5 % on 2 threads at N = 10^6, neutral elsewhere). At 10^6 the state is
+// "Memory": +2.5 % on 2 threads at N = 10^6, neutral elsewhere). At 10^6 the state is
 // about 950 MB and the pair pass gathers its partners from an x-layer of cells away, beyond
 // the reach of the TLB's 4 KiB pages. Linux gives a huge page to an anonymous mapping that asks
 // for it (madvise MADV_HUGEPAGE, which Debian's default THP mode "madvise" requires) when its
@@ -20,9 +20,10 @@ void advise_huge_pages(const void* data, std::size_t bytes);
 
 // Makes every allocation of 128 KiB or more its own mapping, returned to the system when freed.
 // By default glibc raises that threshold after the first such free (up to 32 MiB), and later
-// large arrays then come from the heap, whose freed parts stay resident: with the pair list's
-// layout of the eleventh session, the packing's and the rebuilds' temporaries added 43 MB to
-// the peak RSS at N = 10^6 (docs/performance.md). Call once, at the start of the program. A
+// large arrays then come from the heap, whose freed parts stay resident, the packing's and
+// the rebuilds' temporaries among them: the peak RSS of /usr/bin/time -v densa bench full --set
+// system.n=1000000 --threads 1 2 --steps 20 --warmup 5 is 944 308 KiB with this call and
+// 1 021 392 without (docs/performance.md, "Memory"). Call once, at the start of the program. A
 // no-op without glibc.
 void map_large_allocations();
 

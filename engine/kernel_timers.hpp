@@ -19,7 +19,7 @@ struct KernelTimers {
 // Zero with one thread. Unlike the pair pass's load imbalance, which compares the threads'
 // busy times summed over many steps, these are the losses step by step: a thread that is slower
 // on one step and faster on the next is balanced in the sums, and yet the other waited twice
-// (docs/performance.md, fourteenth session).
+// (docs/performance.md, "Profiling a run").
 struct TeamWaits {
   double after_opening = 0.0, after_pairs = 0.0, at_end = 0.0, team_seconds = 0.0;
   double total() const { return after_opening + after_pairs + at_end; }
@@ -35,7 +35,7 @@ struct TeamWaits {
 // the evaluations: its drift (the opening), its pair pass and its particle pass, and its three
 // waits (as in TeamWaits). Recorded in a team only. Where the load imbalance and the team's waits
 // say how much the threads lost, these say which thread was late in which part
-// (docs/performance.md, twenty-fourth session).
+// (densa bench --per-thread; docs/performance.md, "Profiling a run").
 struct ThreadPhases {
   double opening = 0.0, pairs = 0.0, particles = 0.0;
   double wait_after_opening = 0.0, wait_after_pairs = 0.0, wait_at_end = 0.0;

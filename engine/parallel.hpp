@@ -15,10 +15,11 @@ inline constexpr std::size_t kParallelThreshold = 256;
 // Whether a per-step loop over `items` opens a parallel region at all. With a team of one it
 // does not: a region that runs on one thread (even `if (false)`) still ends in a futex system
 // call in libgomp, and so does each barrier in it. Where system calls are slow (this project's
-// VM: 1.2 us each in a loop, more in a run, 3 per step) skipping them made a 1-thread step at
-// N = 10^3 1.1-1.2 times faster (docs/performance.md, twelfth session). The code that skips the
-// region runs the same body, whose orphaned `omp master` then runs on the one thread: the same
-// bits.
+// VM: 1.2 us each in a loop, more in a run, 3 per step) skipping them makes a 1-thread step at
+// N = 10^3 1.1-1.2 times faster (bench/compare_builds.sh; strace -c -f densa bench full
+// --threads 1 counts the calls, none per step; docs/performance.md, "Two threads"). The code
+// that skips the region runs the same body, whose orphaned `omp master` then runs on the one
+// thread: the same bits.
 inline bool opens_team(std::size_t items) {
   return items >= kParallelThreshold && omp_get_max_threads() > 1;
 }

@@ -1,8 +1,9 @@
 // The two size classes of the bidisperse model (SPEC §1): one radius, mass and moment of inertia
 // per class (type & 1), taken from the store. The passes over particles read these few values
 // instead of three per-particle arrays, and compute dt/2m, dt/2I and the drag coefficients once
-// per pass instead of dividing per particle (docs/performance.md, seventeenth session: the
-// divisions saved more than the bytes).
+// per pass instead of dividing per particle: the per-particle pass takes 0.91-0.94 and the
+// drift 0.90-0.93 of the time they take with per-particle arrays, more for the divisions saved
+// than for the bytes (docs/performance.md, "The passes over particles").
 #pragma once
 
 #include "engine/particle_store.hpp"

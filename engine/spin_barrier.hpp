@@ -1,8 +1,10 @@
 // A barrier for the threads of one parallel region that waits by spinning, and sleeps in the
 // kernel only when spinning has not paid. libgomp's barrier ends with a futex system call by the
 // last thread to arrive (to wake sleepers, whether or not any sleep), and where system calls are
-// slow, as in this project's VM, that call sat on the critical path of every step
-// (docs/performance.md, twelfth session). This one makes the call only when a thread sleeps.
+// slow, as in this project's VM, that call is on the critical path of every step (strace -c
+// -f densa bench full --threads 2: 2 futex calls per step with these barriers, the region's
+// fork and join; docs/performance.md, "Two threads"). This one makes the call only when a
+// thread sleeps.
 // A thread sleeps after about 0.3 ms of spinning, or at once when the team has more threads
 // than the process has CPUs: a partner that is not running cannot arrive while we spin.
 #pragma once

@@ -50,7 +50,7 @@ class ForceCompute {
 
   // What a step does on every thread before its force pass, inside the pass's parallel region,
   // so that a step opens one region, not two (libgomp's fork and join each end in a system call:
-  // docs/performance.md, twelfth session): run(thread, team) on each thread, a barrier, then
+  // docs/performance.md, "Two threads"): run(thread, team) on each thread, a barrier, then
   // proceed(team) on each, which must give every thread the same answer (it reads what all
   // run() calls wrote); false skips the pass.
   class Opening {
@@ -76,8 +76,8 @@ class ForceCompute {
   // overlap is above `overlap_limit` (the step fails its health check: run.max_overlap) or the
   // particle's force is not a number; closing_taken() and closing_team() then say whether it did
   // and on how many threads. One evaluation only (Simulation::run_steps; docs/performance.md,
-  // twenty-fourth session). `drift` and `results` must outlive it; close_with(nullptr, nullptr)
-  // disarms it.
+  // "The passes over particles"). `drift` and `results` must outlive it;
+  // close_with(nullptr, nullptr) disarms it.
   void close_with(const DriftKernel* drift, DriftResult* results, double overlap_limit = 0.0) {
     closing_ = drift;
     closing_results_ = results;

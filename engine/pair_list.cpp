@@ -31,8 +31,9 @@ inline std::size_t cyclic_ahead(std::size_t i, std::size_t j, std::size_t n) {
 // which the other lies less than half the store ahead, cyclically. Pairs inside the store's
 // index range go to the lower index; the pairs across the periodic boundary of the sort's
 // slowest axis (first cells with last cells) go to the particle in the last cells. With the
-// list cut into per-thread ranges, each cut then takes one boundary's pairs, not both
-// (docs/performance.md: the second thread summed every cut particle).
+// list cut into per-thread ranges, each cut then takes one boundary's pairs, not both (with
+// both on the second thread, its particle pass takes 1.5-2 times the first's at N = 10^4-10^5:
+// docs/performance.md, "The neighbour list").
 // (Bitwise, not short-circuit: the search takes it without a branch.)
 bool lists_pair(std::size_t i, std::size_t j, std::size_t n) {
   const std::size_t ahead = cyclic_ahead(i, j, n), behind = n - ahead;
@@ -94,7 +95,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   // The pairs that i lists, appended to `out` in the order of the candidates (the 27 cells
   // around i); each carries kNear when within interaction range now (the list distance without
   // the skin). Returns how many are near. The candidates are tested without a branch: "listed"
-  // and "in range" were branches the predictor could not learn (nineteenth session).
+  // and "in range" are branches no predictor learns (docs/performance.md, "The neighbour list").
   constexpr std::uint32_t kNear = 0x80000000u;
   auto visit = [&](std::size_t i, std::vector<std::uint32_t>& candidates,
                    std::vector<std::uint32_t>& out) {
@@ -102,7 +103,8 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     const double ai = p.radius[i];
     // A cell whose particles (indices lowest .. highest) all lie behind i, cyclically, holds no
     // pair that i lists (lists_pair): with the store in cell order, about half the 27 cells.
-    // Skipping them leaves the list as it was (nineteenth session).
+    // Skipping them leaves the list the same
+    // (NeighborList.SkippingCellsBehindTheParticleLosesNoPairInACellSortedStore).
     auto may_list = [&](std::uint32_t lowest, std::uint32_t highest) {
       const std::size_t ahead = cyclic_ahead(i, lowest, n);
       return !(2 * ahead > n && ahead + (highest - lowest) <= n);
@@ -123,7 +125,7 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     if (!cells_.brute_force() && cells_.all_in_box()) {
       // The cells as runs of contiguous cells, each with its particles' image (CellList::
       // candidate_runs: the same images and bits as the minimum image, 9 runs instead of 27
-      // cells, 18 where z wraps; twentieth session); the runs wholly behind i skipped.
+      // cells, 18 where z wraps); the runs wholly behind i skipped.
       CellList::CandidateRun runs[CellList::kMaxRuns];
       std::size_t bound = 0;
       const std::size_t nruns = cells_.candidate_runs(ri, box, may_list, runs, bound);
@@ -249,7 +251,8 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
   // Every new pair's spring: the carried one, or zero. The carried springs of the pairs whose
   // lower place is a are carried[carried_from[a] .. carried_from[a + 1]) (the keys are sorted,
   // lower place first): a pair looks through those few instead of searching them all (a binary
-  // search per pair was a tenth of a build, twentieth session).
+  // search per pair takes a tenth of a build: perf record of densa_microbench
+  // --benchmark_filter=BM_PairListBuild).
   std::vector<std::uint32_t>& carried_from = scratch_.carried_from;
   if (!carried.empty()) {
     carried_from.resize(n + 1);

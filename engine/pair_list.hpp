@@ -12,8 +12,9 @@
 // a_i + a_j + h_cut a', the list distance without the skin) come first, in particle order, then
 // its other pairs ("far": in the skin), likewise. The pair pass takes the near ones in batches
 // and only checks the distance of the far ones, few of which come into range before the next
-// rebuild (docs/performance.md, eleventh session: the branch on "in range" is then nearly
-// always right). Which segment a pair is in changes the speed, never the result.
+// rebuild (the branch on "in range" is then nearly always right: 1.03-1.09 times as fast at
+// N = 10^4, docs/performance.md, "The neighbour list"). Which segment a pair is in changes the
+// speed, never the result.
 #pragma once
 
 #include <cstdint>
@@ -84,10 +85,12 @@ class PairList {
   std::vector<std::size_t> segment_start_{0, 0, 0};
   // build()'s temporaries, emptied and refilled by every build but kept between builds, so that
   // a rebuild allocates nothing once the list has reached its size. (Every allocation of 128 KiB
-  // or more is a mapping of its own, engine/huge_pages.hpp: each rebuild mapped, faulted in and
-  // unmapped its temporaries, and the unmaps' TLB shootdowns interrupted the other thread. At
-  // F_a = 10 with every sphere active, rebuilt every 30-40 steps, the rebuilds took 19 % of the
-  // 2-thread time at N = 10^4, and 10.5-10.7 % with the temporaries kept: twenty-second session.)
+  // or more is a mapping of its own, engine/huge_pages.hpp: a rebuild that allocated its
+  // temporaries would map, fault in and unmap them, and the unmaps' TLB shootdowns interrupt the
+  // other thread. At F_a = 10 with every sphere active, rebuilt every 30-40 steps, the rebuilds
+  // take 19 % of the 2-thread time at N = 10^4 that way, and 10.5-10.7 % with the temporaries
+  // kept: densa bench of a checkpoint of densa run bench/full_model.toml --set system.n=10000
+  // --set active.fraction=1.0 --set active.force=10, --threads 2, the neigh% column.)
   // Kept up to kKeptScratchBytes only: at N = 10^6 they are some 60 MB, which the budget of 1 KiB
   // per particle cannot spare (peak RSS 974 against 944 MB), while their mapping costs a build
   // of that size little.

@@ -16,15 +16,15 @@ namespace densa::engine {
 // Pairs per batch of the pair loop: enough independent square roots, divisions and logarithms
 // to hide their latency, and partners asked for at stage 1 to hide theirs; few enough for the
 // batch's scratch arrays (2.5 KB at 32) to stay in L1. With the force stage inlined, 32 against
-// 16: the pair pass 0.96-0.99 of its time at N = 10^4-10^6, the same at 10^3; 8 was 1.05, 64
-// 0.98 at 10^5 (docs/performance.md, seventeenth session).
+// 16: the pair pass 0.96-0.99 of its time at N = 10^4-10^6, the same at 10^3; 8 is 1.05, 64
+// 0.98 at 10^5 (bench/compare_builds.sh; docs/performance.md, "The pair pass").
 constexpr std::size_t kPairBatch = 32;
 // How many pairs ahead the contact-only loop and the far segments of the lubrication loop ask
 // for the second particle's gathered fields (the batches of near pairs ask for theirs at their
 // first stage: prefetch_partner_motion), and whether the pair loops prefetch: once those fields
 // of all particles overflow L2 (docs/performance.md: at N = 10^5 the pair pass then takes
 // 0.70-0.74 of its time contact only; with lubrication the batches' prefetch makes the step
-// 1.08-1.15 times as fast at 10^5 and 10^6, thirteenth session; at N <= 10^4 the prefetches
+// 1.08-1.15 times as fast at 10^5 and 10^6, "Memory"; at N <= 10^4 the prefetches
 // only cost instructions, 2-6 %).
 constexpr std::size_t kPrefetchAhead = 64;
 // The pair loop (SPEC §1 items 2 and 3). With lubrication, batch by batch in three stages:
@@ -89,9 +89,9 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
     if (xi.x != 0.0 || xi.y != 0.0 || xi.z != 0.0) xi = Vec3{};
   };
   // A pair in range, from its image r (|r| = d, 1/d) and its lubrication resistances. Every
-  // lambda of the pass is inlined by force: GCC had made this one a function of its own, called
-  // for every pair in range with nine arguments, and the call took 0.10-0.13 of the pair pass's
-  // time (docs/performance.md, seventeenth session; tests/prefetch_emitted_test.sh checks).
+  // lambda of the pass is inlined by force: left to itself, GCC makes this one a function of its
+  // own, called for every pair in range with nine arguments, and the call takes 0.10-0.13 of the
+  // pair pass's time (docs/performance.md, "The pair pass"; tests/prefetch_emitted_test.sh).
   auto interact = [&](std::size_t k, const PairConstants& c, const Vec3& r, double d, double inv_d,
                       int y_image, bool lub_on, double xa, double ya)
       __attribute__((always_inline)) {
@@ -157,9 +157,10 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
       auto batch = [&](std::size_t kb, std::size_t m) __attribute__((always_inline)) {
         // 1. images and squared distances; and the partners' lines that stage 3 reads are
         // asked for, which stages 1 and 2 then hide, with the positions and types of the next
-        // batch's partners (eighteenth session: their loads had become the pass's hottest
-        // instructions at N = 10^5; the positions 32 pairs ahead, not 64 or 128, made the step
-        // 1.02-1.04 times as fast at 10^5-10^6, the types 1.03 more at 10^5)
+        // batch's partners (without it their loads are the pass's hottest instructions at
+        // N = 10^5 in perf annotate; the positions 32 pairs ahead, not 64 or 128, make the step
+        // 1.02-1.04 times as fast at 10^5-10^6, the types 1.03 more at 10^5: docs/performance.md,
+        // "Memory")
         for (std::size_t q = 0; q < m; ++q) {
           const std::uint32_t i = first[kb + q], j = second[kb + q];
           if (prefetch_partners) {

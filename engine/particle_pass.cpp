@@ -21,13 +21,12 @@ constexpr std::size_t kRecordPrefetchAhead = 4;
 constexpr std::size_t kFieldsAhead = 8;
 
 // How many particles ahead the per-particle pass asks for the records another thread wrote: a
-// line from the other core takes 250-270 ns here, some 20 particles of the pass (fourteenth
-// session, 2 threads, in one process: 24 ahead instead of the ninth session's 8 took the pass's
-// time to 0.95 at N = 10^4).
+// line from the other core takes 250-270 ns here, some 20 particles of the pass (2 threads, in
+// one process: 24 ahead takes the pass 0.95 of its time with 8 ahead at N = 10^4).
 constexpr std::size_t kRemoteRecordsAhead = 24;
 // How many particles ahead the per-particle pass of a team asks for the lines it writes that the
 // other thread had: the velocities and spins its pair pass read as partners, and the sums its
-// pair pass added to (docs/performance.md, fourteenth session: with the records 24 ahead, the
+// pair pass added to (docs/performance.md, "Two threads": with the records 24 ahead, the
 // pass's time 0.69 at N = 10^3 and 0.73 at 10^4 on 2 threads, the step 1.04 and 1.05).
 constexpr std::size_t kSharedLinesAhead = 16;
 
@@ -99,7 +98,7 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
         particle_sum[i] = PairSum{};
         if (particle_cut && particle_cut[i]) records_from = records_start[i];
         // Records another thread wrote come from its cache, a round trip between cores each:
-        // asked for a few particles ahead (docs/performance.md, ninth session).
+        // asked for a few particles ahead (docs/performance.md, "Two threads").
         const std::size_t ahead = i + kRemoteRecordsAhead;
         if (particle_cut && ahead < n && (particle_cut[ahead] & kRecordsElsewhere))
           prefetch_pair_records(records_start[ahead], start[ahead + 1], incident, sum);

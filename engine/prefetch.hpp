@@ -5,9 +5,9 @@
 //
 // Every prefetch goes through prefetch_line / prefetch_for_write, an `asm volatile` on x86. GCC
 // treats __builtin_prefetch as free of side effects, so a helper made only of them can be
-// judged `const` and a call to it that was not inlined early deleted as dead code: for many
-// sessions the batched pair loop's prefetches were not in the binary at all (thirteenth
-// session). tests/prefetch_emitted_test.sh checks the object code.
+// judged `const` and a call to it that was not inlined early deleted as dead code, and the
+// batched pair loop then has no prefetch at all. tests/prefetch_emitted_test.sh checks the
+// object code.
 #pragma once
 
 #include <unistd.h>
@@ -71,10 +71,11 @@ __attribute__((always_inline)) inline void prefetch_sum_for_write(const PairSum*
 
 // The lines of partner j that the force stage of the pair's own batch reads (velocity, spin)
 // and adds to (its sum, when not null: both lines), asked for at the batch's first stage, so
-// that the batch's square roots, divisions and logarithms overlap the wait (docs/
-// performance.md, thirteenth session: 1.1 of the 1-thread speed at N = 10^5; prefetch_partner's
-// lines 64 pairs ahead as well were no faster). Read prefetches: x86-64-v2 code has no
-// PREFETCHW, and one in the far segments' loop measured no different.
+// that the batch's square roots, divisions and logarithms overlap the wait: 1.12-1.15 times the
+// 1-thread speed of a build without it at N = 10^5-10^6 (bench/compare_builds.sh;
+// docs/performance.md, "Memory"); prefetch_partner's lines 64 pairs ahead as well are no faster
+// ("Measured and not kept"). Read prefetches: x86-64-v2 code has no PREFETCHW, and one in the
+// far segments' loop measures no different.
 __attribute__((always_inline)) inline void prefetch_partner_motion(std::uint32_t j,
                                                                    const Vec3* velocity,
                                                                    const Vec3* omega,
@@ -116,9 +117,10 @@ __attribute__((always_inline)) inline void prefetch_shared_lines(std::size_t i,
 // mispredicts, and it made the pass slower, not faster). They are read in store order, yet
 // once they are beyond L2 the hardware prefetcher leaves their loads waiting: a dozen streams,
 // the clocks read for the active 30 % of the particles only, the sums just written by the pair
-// pass (eighteenth session, N = 10^5: the clock's phase and the sum were the pass's hottest
-// loads; asked for 8 particles ahead, the pass took 0.83-0.93 of its time at 10^5-10^6 on 1
-// and 2 threads; 4 or 16 ahead, it took 1.02-1.09 times as long as 8 ahead).
+// pass (without these hints, perf annotate at N = 10^5 puts the pass's hottest loads on the
+// clock's phase and the sum; asked for 8 particles ahead, the pass takes 0.83-0.93 of its time
+// at 10^5-10^6 on 1 and 2 threads, 4 or 16 ahead 1.02-1.09 times as long as 8 ahead:
+// docs/performance.md, "Memory").
 __attribute__((always_inline)) inline void prefetch_particle_lines(
     std::size_t i, const PairSum* sums, const Vec3* velocity, const Vec3* omega,
     const Vec3* position, const void* tumble_clock) {

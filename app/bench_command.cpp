@@ -24,9 +24,9 @@
 
 namespace densa::app {
 
-// The cases of issue "Speed": the paper's system (N = 1000, phi = 0.56, dt = 2e-3) with contact
-// + drag only, and with the full model (friction, lubrication, drag, 30 % active;
-// bench/full_model.toml is the same physics as a config file).
+// The reference cases (docs/performance.md): the paper's system (N = 1000, phi = 0.56,
+// dt = 2e-3) with contact + drag only, and with the full model (friction, lubrication, drag,
+// 30 % active; bench/full_model.toml is the same physics as a config file).
 engine::Parameters bench_case_params(const std::string& name,
                                      const std::vector<std::string>& overrides) {
   engine::Parameters p;

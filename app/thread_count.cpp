@@ -22,8 +22,8 @@ int available_cpus() { return omp_get_num_procs(); }
 
 std::string oversubscription_warning(int threads, int cpus) {
   if (threads <= cpus) return {};
-  // Measured (docs/performance.md, "Profiling a run", threads): on one CPU, 8 threads ran the
-  // full model 2.2x and 32 threads 6.4x slower than one thread
+  // Measured (docs/performance.md, "Measuring on a noisy or virtual machine"): on one CPU,
+  // 8 threads ran the full model 2.2x and 32 threads 6.4x slower than one thread
   // (taskset -c 0 densa bench full --threads 1 2 8 32 --steps 300 --warmup 50).
   return fmt::format(
       "warning: {} threads on {} CPU{}: every step's barriers then wait for threads that are not "

@@ -15,8 +15,9 @@
 # Why pairs of short trials: on a shared or virtual machine the speed a core gives drifts by
 # 10-30 % within minutes (docs/performance.md). Two long runs, one per build, compare two
 # moments as much as two builds; two trials next to each other see nearly the same moment, so
-# the median of many such ratios is the builds' difference (docs/performance.md,
-# "Twenty-first session": a build against itself read 0.997 and 0.999 with 12 pairs).
+# the median of many such ratios is the builds' difference (a build against itself reads 0.997
+# and 0.999 with 12 pairs at N = 10^4 and 10^5: docs/performance.md, "Two builds against each
+# other").
 set -euo pipefail
 
 threads=1 cpu= pairs=12 steps=4e6

@@ -154,7 +154,8 @@ BENCHMARK(BM_StepLopsidedShares)->Unit(benchmark::kMicrosecond);
 // learns the pair loop's outcomes of one N = 10^3 system from step to step (about 5000 pairs),
 // which no larger system allows; in turn, ten such systems do not allow it either, while their
 // data still fit in the caches. Compare pair_us with BM_Step/full at the same N: the difference
-// is what the pair loop's unpredictable branches cost (docs/performance.md, seventh session).
+// is what the pair loop's unpredictable branches cost (1.15-1.24 times BM_Step/full/1000/56's
+// pair_us on the 2-vCPU machine of docs/performance.md, "Profiling a run").
 void BM_StepTenSystemsInTurn(benchmark::State& state) {
   static std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::unique_ptr<Simulation>>>
       cache;

@@ -12,7 +12,7 @@
 //   touching ones for the contact force; the counter per_listed_pair is the time over the
 //   window's listed pairs. The sum of the six per_listed_pair, against BM_Step's pair_us per
 //   listed pair at the same N and phi, says how much of the pass is its arithmetic and how much
-//   waiting for memory (docs/performance.md, "What bounds the pair kernel");
+//   waiting for memory (docs/performance.md, "Profiling a run", the kernels alone);
 // - the activity's run directions, per active particle and step, and a tumble's new direction.
 // The Stokes drag is two products per particle inside the per-particle pass; BM_Step's reduce_us
 // times that pass whole.

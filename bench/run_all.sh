@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every performance figure of docs/performance.md, from a build in ./build:
 #   bash bench/run_all.sh [OUTDIR]
-# 1. the two cases (N = 1000, phi = 0.56, dt = 2e-3) with 1 and 2 threads;
+# 1. the two reference cases, contact and full (N = 1000, phi = 0.56, dt = 2e-3), 1 and 2 threads;
 # 2. the full model from N = 1e3 to 1e6 (cost per particle-step, 2-thread speed-up, peak RSS);
 # 3. software prefetch forced on and off at N = 1e4 and 1e5 (is run.prefetch = auto right here?);
 # 4. the Google Benchmark kernels (cell list, rebuild, step, stress, thermo, VTK write, render);

@@ -174,8 +174,8 @@ void screen_vtu(std::string_view file, const std::string& source) {
     if (first == 0 && last != 0) refuse("an appended array declares data but no blocks");
     // The blocks follow the table: together they fit in the file, and none inflates to more
     // than its compressor can produce. VTK allocates and clears each block's declared size
-    // before it inflates it: a 671 MB block from 16 compressed bytes took 15 s under ASan (a
-    // timeout in the twenty-second session's CI fuzz run).
+    // before it inflates it: a 671 MB block from 16 compressed bytes takes 15 s under ASan (a
+    // fuzzer timeout: crash-04c3cd80 in fuzz/corpus/vtu, docs/reliability.md #8g).
     const std::uint64_t expansion = max_expansion(compressor);
     std::uint64_t packed = (3 + first) * word;  // the header, then the compressed blocks
     for (std::uint64_t b = 0; b < first; ++b) {

@@ -68,7 +68,7 @@ TEST(FuzzRegression, AbsurdForcesRatesAndRunLengthsAreInputErrors) {
   }
 }
 
-// The twelfth session's checkpoint fuzzer find (a clock 1.25e19 persistence times from the
+// The checkpoint fuzzer's find crash-404fd29a (a clock 1.25e19 persistence times from the
 // activity's start: UB in the tumble index's float-to-int64 cast) can be asked for by a config
 // too: a persistence time so short that the run spans more than 2^52 of them.
 TEST(FuzzRegression, APersistenceTooShortForTheRunIsAnInputError) {
@@ -226,10 +226,10 @@ TEST_F(CheckpointFuzzRegression, MassOrInertiaThatTheRadiusDoesNotGiveIsRefused)
   }
 }
 
-// checkpoint crash-5c2d3bfa (sixteenth session's CI fuzz run): a neighbour build count of
-// 2^63 - 1. The loader took it, and the first rebuild's ++builds overflowed (UBSan:
-// signed-integer-overflow in PairList::build). The loader now refuses counts the run would
-// overflow: the step and build counts, and the frame counters the run loop increments.
+// checkpoint crash-5c2d3bfa (a CI fuzz run): a neighbour build count of 2^63 - 1, which makes
+// the first rebuild's ++builds overflow (UBSan: signed-integer-overflow in PairList::build). The
+// loader refuses counts the run would overflow: the step and build counts, and the frame
+// counters the run loop increments.
 TEST_F(CheckpointFuzzRegression, CountersTheRunWouldOverflowAreRefused) {
   std::uint64_t len = 0;
   std::memcpy(&len, good_.data() + kHeader, 8);

@@ -1,7 +1,7 @@
 #!/bin/sh
 # The force pass's software prefetches are in the object code, and its per-pair code is inlined. GCC treats __builtin_prefetch as
-# free of side effects and may delete a call to a helper made only of them (engine/prefetch.hpp);
-# for many sessions the batched pair loop's prefetches were not in the binary, and no test saw it.
+# free of side effects and may delete a call to a helper made only of them (engine/prefetch.hpp):
+# the batched pair loop then has no prefetch, which no timing shows as a failure.
 # usage: prefetch_emitted_test.sh OBJDUMP FILE   (FILE: the engine library or the densa binary)
 set -eu
 objdump=$1
@@ -29,7 +29,7 @@ expect() {
 }
 # lubrication: far segments 64 pairs ahead (position, velocity, spin, type, both sum lines) and
 # each batch's velocity, spin and sum lines at its first stage, with the next batch's partner
-# positions and types (eighteenth session: 14 and 8 before those)
+# positions and types (14 and 8 without those)
 expect 'ForceCompute::pair_pass<true, false>(' 16 'far segments and batches'
 # the same on a detail step, without the sums
 expect 'ForceCompute::pair_pass<true, true>(' 10 'far segments and batches, detail'
@@ -37,13 +37,13 @@ expect 'ForceCompute::pair_pass<true, true>(' 10 'far segments and batches, deta
 expect 'ForceCompute::pair_pass<false, false>(' 6 'contact-only loop'
 # the particle pass's pair records (observed steps, and the cut particles' remote records), in
 # a team the velocity, spin and both sum lines for writing (prefetch_shared_lines), and its own
-# fields 8 particles ahead (prefetch_particle_lines; eighteenth session: 8 before those)
+# fields 8 particles ahead (prefetch_particle_lines; 8 without those)
 expect 'ForceCompute::particle_pass(' 12 'pair records, shared lines and own fields'
 # the drift's positions for writing (engine/drift.cpp)
 expect 'Drift::run(' 1 'drift'
 # The pair pass's per-pair lambdas are inlined into it: an out-of-line one is a function of its
 # own in the listing (GCC had made `interact` one, called for every pair in range: 0.10-0.13 of
-# the pair pass's time, docs/performance.md, seventeenth session).
+# the pair pass's time, docs/performance.md, "The pair pass").
 outlined=$(printf '%s\n' "$listing" |
   grep -c '^[0-9a-f]* <densa::engine::ForceCompute::pair_pass<.*{lambda' || true)
 if [ "$outlined" -ne 0 ]; then

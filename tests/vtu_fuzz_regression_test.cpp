@@ -77,14 +77,14 @@ TEST(FuzzRegression, VtuDeclaringZeroByteBlocksIsRefusedBeforeVtkSeesIt) {
   expect_screen_refuses("crash-efd2e0e7-zero-block-size.vtu", "blocks of 0 bytes");
 }
 
-// vtu crash-4f5567cd (second session's CI fuzz run): the Strain array's zlib header says 0
+// vtu crash-4f5567cd (a CI fuzz run): the Strain array's zlib header says 0
 // blocks but a last block of 8 bytes; VTK reads the missing block table (SIGSEGV in
 // vtkXMLDataParser::ReadBlock). An empty array's header is [0, block size, 0], still accepted.
 TEST(FuzzRegression, VtuDeclaringDataButNoBlocksIsRefusedBeforeVtkSeesIt) {
   expect_screen_refuses("crash-4f5567cd-data-but-no-blocks.vtu", "data but no blocks");
 }
 
-// vtu crash-11de5280 (second session, local fuzz run of the fix above): CellData with two
+// vtu crash-11de5280 (a local fuzz run of the fix above): CellData with two
 // arrays named "force_magnhtude": VTK creates one and dereferences a null pointer for the other
 // in vtkXMLUnstructuredGridReader::ReadArrayForCells (SIGSEGV).
 TEST(FuzzRegression, VtuWithTwoArraysOfOneNameIsRefusedBeforeVtkSeesIt) {
@@ -92,10 +92,10 @@ TEST(FuzzRegression, VtuWithTwoArraysOfOneNameIsRefusedBeforeVtkSeesIt) {
                         "two arrays named \"force_magnhtude\"");
 }
 
-// vtu crash-1b8f3dba (second session, local fuzz run): VTK's
+// vtu crash-1b8f3dba (a local fuzz run): VTK's
 // vtkXMLDataParser::ReadCompressionHeader threw std::length_error from inside the parser and
 // the process aborted (std::terminate). Its cause was the stray bytes before the appended
-// data's '_' ("   DataArray_"), which the screen refuses since the eighth session. The probe
+// data's '_' ("   DataArray_"), which the screen refuses (crash-fb23b9b2, below). The probe
 // of io::read_vtu still catches what passes the screen: crash-b64hdr01 declares 2^61 blocks
 // in the header of an inline base64 array, which the screen does not decode.
 TEST(FuzzRegression, VtuThatCrashesVtkPastTheScreenIsRefusedByTheProbe) {
@@ -118,7 +118,7 @@ TEST(FuzzRegression, VtuThatCrashesVtkPastTheScreenIsRefusedByTheProbe) {
   EXPECT_NO_THROW(io::read_vtu(f));
 }
 
-// vtu crash-fb23b9b2 (eighth session's CI fuzz run, a timeout): "<AppendedData
+// vtu crash-fb23b9b2 (a CI fuzz run, a timeout): "<AppendedData
 // encoding="raw">\n 0 _": VTK takes the byte after the white space, the '0', for the '_' and
 // reads every array from two bytes before where the screen looked. Its headers were then
 // garbage, past the screen, and the parse took more than 10 s.
@@ -127,10 +127,10 @@ TEST(FuzzRegression, VtuWithAStrayByteBeforeTheAppendedDataIsRefused) {
                         "the appended data does not start with '_'");
 }
 
-// vtu crash-04c3cd80 (twenty-second session's CI fuzz run, a timeout; found again locally in a
-// minute): the zlib header of one array declares a last block of 671 088 648 bytes from 16
-// compressed bytes. VTK allocates and clears the declared size before inflating (15 s under
-// ASan, in the probe and again in the parse). Deflate inflates a byte to at most 1032.
+// vtu crash-04c3cd80 (a CI fuzz run, a timeout; found again locally in a minute): the zlib
+// header of one array declares a last block of 671 088 648 bytes from 16 compressed bytes. VTK
+// allocates and clears the declared size before inflating (15 s under ASan, in the probe and
+// again in the parse). Deflate inflates a byte to at most 1032.
 TEST(FuzzRegression, VtuBlockInflatingPastWhatZlibCanIsRefused) {
   expect_screen_refuses("crash-04c3cd80-block-inflating-past-zlib.vtu",
                         "a block of 671088648 bytes from 16 compressed bytes, more than "
@@ -181,9 +181,9 @@ TEST(FuzzRegression, VtuProbeSortsGoodCrashingAndSlowParses) {
 
 // The probe's child dies of its crash by the signal's default action: a handler of the host
 // process (a sanitizer's, libFuzzer's) does not run in it. Here the test's own handlers would
-// leave a file behind if they ran in the child. crash-f07619c2 (twenty-third session, local
-// fuzz run) passes the screen and makes VTK 9.1 dereference a null pointer (SIGSEGV): a
-// VTKFile of type "UnstrucPieceGrid" with an inline base64 array and no header_type.
+// leave a file behind if they ran in the child. crash-f07619c2 (a local fuzz run) passes the
+// screen and makes VTK 9.1 dereference a null pointer (SIGSEGV): a VTKFile of type
+// "UnstrucPieceGrid" with an inline base64 array and no header_type.
 fs::path g_marker;  // where the handler writes (set before it is installed)
 extern "C" void mark_and_exit(int) {
   const int fd = ::open(g_marker.c_str(), O_WRONLY | O_CREAT, 0644);
@@ -231,9 +231,8 @@ TEST(FuzzRegression, RenderRefusesTheVtuCrashInputs) {
   }
 }
 
-// vtu_fuzzer, third session: a contacts file that VTK reads, whose line cell names a point the
-// file does not have. load_scene_file read the point (SIGSEGV in VTK's GetTuple); such a
-// segment is now skipped.
+// vtu_fuzzer: a contacts file that VTK reads, whose line cell names a point the file does not
+// have. load_scene_file skips such a segment; reading the point is a SIGSEGV in VTK's GetTuple.
 TEST(FuzzRegression, VtuCellNamingAMissingPointIsSkippedNotRead) {
   const testing_support::ScratchDir scratch("densa_vtu_points_");
   const fs::path f = scratch.path / "contacts_000000.vtu";

@@ -1,4 +1,4 @@
-// Cell list by counting sort (STYLE: Cabana): count particles per cell, exclusive scan, fill.
+// Cell list by counting sort (as in Cabana): count particles per cell, exclusive scan, fill.
 // No atomics; the order inside a cell is the particle index order, so the result is the same
 // whatever the thread count. Handles the Lees–Edwards images: for a neighbour row across the y
 // boundary the x range of cells is taken around the particle's x shifted by the offset.

@@ -1,4 +1,4 @@
-// Counter-based random numbers (STYLE: HOOMD): a pure function of (seed, stream, particle id,
+// Counter-based random numbers (as in HOOMD-blue): a pure function of (seed, stream, particle id,
 // counter), so the numbers do not depend on threads, neighbour order or restarts. The mixing
 // is the SplitMix64 finaliser applied to a chained key (Steele, Lea & Flood 2014).
 #pragma once

@@ -1,4 +1,4 @@
-// The pair physics as pure kernels over parameter structs (STYLE: LAMMPS granular sub-models,
+// The pair physics as pure kernels over parameter structs (as LAMMPS' granular sub-models,
 // HOOMD evaluators). The loop over pairs lives once, in engine/pair_pass.cpp.
 //
 // Geometry for a pair (docs/model.md, "Forces"): n = (r_i - r_j)/|r_i - r_j| points from j to i,

@@ -1,4 +1,4 @@
-// Structure-of-arrays particle store (STYLE: Cabana). One owner; every per-particle field is a
+// Structure-of-arrays particle store (as in Cabana). One owner; every per-particle field is a
 // named array; permute() reorders all of them together (the spatial sort uses it).
 #pragma once
 

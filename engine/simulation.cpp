@@ -302,7 +302,9 @@ void Simulation::check_health(const ForceStats& s) {
                                    step_, strain(), pair));
   throw PhysicsError(fmt::format(
       "overlap explosion at step {} (strain {:.6g}): max overlap {:.4g} a' > run.max_overlap "
-      "= {:.4g}; pair: {}. Reduce run.dt or check the stiffness.",
+      "= {:.4g}; pair: {}. Reduce run.dt or check the stiffness, unless the suspension is "
+      "jammed: at a fixed rate a jammed contact network is compressed until its overlaps reach "
+      "this limit (then eta_r and max_overlap grow steadily with strain in thermo.csv).",
       step_, strain(), s.max_overlap, params_.run.max_overlap, pair));
 }
 

@@ -1,5 +1,5 @@
 // The Verlet pair list against a brute-force N^2 search, at several Lees–Edwards offsets and
-// with 1 and 2 threads (STYLE: every list type against a brute-force reference).
+// with 1 and 2 threads (every list type is checked against a brute-force reference).
 #include <gtest/gtest.h>
 #include <omp.h>
 

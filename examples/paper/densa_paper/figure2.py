@@ -25,7 +25,7 @@ def divergence(table):
 
 
 def plot_a(table):
-    fig, ax = style.figure()
+    fig, ax = style.figure(3.6, 3.8)
     data = scans(table, "active.force")
     col = style.colours(data)
     for phi, (x, y, e) in data.items():
@@ -38,11 +38,17 @@ def plot_a(table):
                          markeredgewidth=0.4)
     ax.plot([], [], "*", color="grey", markeredgecolor="black", markeredgewidth=0.4,
             label=r"($F_a^m$, $\eta_r^m$)")
+    stopped = table.stopped
+    if stopped is not None and len(stopped):
+        for phi in sorted(stopped["system.phi"].unique()):
+            rows = stopped[style.same(stopped["system.phi"], phi)]
+            style.stopped_marks(ax, rows["active.force"], col.get(float(phi), "grey"))
+        ax.plot([], [], "x", color="grey", label=style.STOPPED_LABEL)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(style.LABELS["active.force"])
     ax.set_ylabel(style.LABELS["eta_r"])
-    ax.legend(loc="best", ncol=2)
+    style.legend_below(ax, ncol=2)
     if not data:
         style.empty_note(ax, f"no active states in {table.path.name}")
     return fig
@@ -106,6 +112,7 @@ def fit_b(table):
     for phi, v in minima(table).items():
         if not v.ok:
             lines.append(f"phi = {phi:g}: no minimum ({v.reason})")
+    lines += stopped_lines(table)
     lines.append(f"joint divergence: phi_J = {fit.phi_j}, alpha = {fit.alpha}, beta = {fit.beta}"
                  f" (chi2 = {fit.chi2:.3g}, dof = {fit.dof}; paper: alpha = {PAPER['alpha']}, "
                  f"beta = {PAPER['beta']}, phi_J = {PAPER['phi_J']})"
@@ -120,6 +127,21 @@ def fit_a(table):
         results[f"phi={phi:g}"] = v.to_json()
         lines.append(f"phi = {phi:g}: F_a^m = {v.x}, eta_r^m = {v.y}"
                      if v.ok else f"phi = {phi:g}: no minimum ({v.reason})")
+    lines += stopped_lines(table)
     if not lines:
         lines.append("no scans")
     return results, lines
+
+
+def stopped_lines(table):
+    """One line per phi with runs the health check stopped (jammed)."""
+    stopped = table.stopped
+    if stopped is None or not len(stopped):
+        return []
+    out = []
+    for phi in sorted(stopped["system.phi"].unique()):
+        rows = stopped[style.same(stopped["system.phi"], phi)].sort_values("active.force")
+        at = ", ".join(f"{f:.3g} (at strain {g:.3g})"
+                       for f, g in zip(rows["active.force"], rows["strain"]))
+        out.append(f"phi = {phi:g}: jammed, stopped at the overlap limit, at F_a = {at}")
+    return out

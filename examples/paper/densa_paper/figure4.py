@@ -90,6 +90,11 @@ def plot_a(table):
             curve = free.curve(grid)
             shown = curve <= 3 * max(top, style.ETA_JAMMED)
             ax.plot(grid[shown], curve[shown], color=c, linewidth=0.8)
+    stopped = table.stopped
+    if stopped is not None and len(stopped):
+        for label, rows in activities(stopped):
+            style.stopped_marks(ax, rows["system.phi"], col.get(label, "grey"))
+        ax.plot([], [], "x", color="grey", label=style.STOPPED_LABEL)
     ax.set_yscale("log")
     hi = 3 * max(top, style.ETA_JAMMED)
     ax.axhspan(style.ETA_JAMMED, hi, color="grey", alpha=0.15, linewidth=0)
@@ -113,8 +118,21 @@ def fit_a(table):
                 f"states); with beta = 2: phi_J = {fixed.phi_j}")
         if jammed:
             text += f"; jammed (eta_r > {style.ETA_JAMMED:g}) at phi = {jammed}"
+        stop = _stopped_phi(table, label)
+        if stop:
+            results[label]["stopped_phi"] = stop
+            text += f"; stopped at the overlap limit (jammed) at phi = {stop}"
         lines.append(text + (f"; {free.reason}" if free.reason else ""))
     return results, lines
+
+
+def _stopped_phi(table, label):
+    """The phi of the runs of an activity that the health check stopped."""
+    stopped = table.stopped
+    if stopped is None or not len(stopped):
+        return []
+    return [float(p) for lab, rows in activities(stopped) if lab == label
+            for p in sorted(rows["system.phi"])]
 
 
 # ---- (b) --------------------------------------------------------------------------------

@@ -50,6 +50,18 @@ def _clip(v, err):
     return np.vstack([np.minimum(err, 0.99 * np.abs(v)), err])
 
 
+def stopped_marks(ax, x, color, label=None):
+    """Runs stopped by the health check (jammed): crosses along the top of the axes at x."""
+    x = np.asarray(x, float)
+    if not len(x):
+        return
+    ax.plot(x, np.full(len(x), 0.96), linestyle="none", marker="x", color=color, markersize=5,
+            transform=ax.get_xaxis_transform(), clip_on=False, label=label)
+
+
+STOPPED_LABEL = "run stopped at the overlap limit (jammed)"
+
+
 def legend_below(ax, **kw):
     """A legend under the axes, for panels whose labels carry fitted parameters."""
     kw.setdefault("fontsize", 6)

@@ -5,9 +5,11 @@ A per-run table (one row per run: `dir`, the varied keys, `seed`, `status`, `str
 state point: the mean over its seeds of each `<q>_mean`, and as `<q>_err` the larger of the
 standard error over the seeds and the seeds' block errors combined, sqrt(sum err^2) / K (with
 two or three seeds the spread alone can come out accidentally small; one seed keeps its block
-error). A `--by-state` table (with a `replicas` column) is taken as it is. Keys a table has no
-column for (the sweep's fixed values) come from the sweep file, else from the defaults of
-README's configuration table. Empty cells are NaN and stay NaN.
+error). Runs that the health check stopped (status `failed`, exit code 3: a jammed suspension
+compresses its contacts until the overlap limit, docs/model.md, "Dynamics") are kept apart in
+`Table.stopped` and drawn as jammed. A `--by-state` table (with a `replicas` column) is taken
+as it is. Keys a table has no column for (the sweep's fixed values) come from the sweep file,
+else from the defaults of README's configuration table. Empty cells are NaN and stay NaN.
 """
 import math
 from dataclasses import dataclass, field
@@ -30,6 +32,7 @@ class Table:
     runs: pd.DataFrame              # the finished runs, one row each
     path: Path
     left_out: dict = field(default_factory=dict)   # status -> number of runs left out
+    stopped: pd.DataFrame = None    # runs stopped by the health check (exit 3): jammed
 
     def has(self, quantity):
         return f"{quantity}_mean" in self.states
@@ -79,7 +82,11 @@ def read_table(path, shared=None):
         status = df["status"].fillna("unknown").astype(str)
         for s, n in status[status != "done"].value_counts().items():
             left_out[s] = int(n)
+        code = df["exit_code"] if "exit_code" in df else pd.Series(np.nan, index=df.index)
+        stopped = df[(status == "failed") & (code == 3)].reset_index(drop=True)
         df = df[status == "done"].copy()
+    else:
+        stopped = df.iloc[0:0]
     runs = df.reset_index(drop=True)
     if "replicas" in df or "seed" not in df:
         states = runs.copy()
@@ -87,7 +94,8 @@ def read_table(path, shared=None):
             states["replicas"] = 1
     else:
         states = _by_state(runs)
-    return Table(states=states.reset_index(drop=True), runs=runs, path=path, left_out=left_out)
+    return Table(states=states.reset_index(drop=True), runs=runs, path=path, left_out=left_out,
+                 stopped=stopped)
 
 
 def _by_state(runs):

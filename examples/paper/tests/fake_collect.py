@@ -69,14 +69,15 @@ def fake_table(sweep_path, path, rng=None, failed=0):
         name = "_".join(f"{k.split('.')[-1]}{run[k]:g}" for k in varied) + f"_s{run['system.seed']}"
         row = {"dir": f"runs/{sweep_path.stem}/{name}"}
         row.update({k: run[k] for k in varied})
-        row.update({"seed": run["system.seed"], "status": "done", "strain": c["shear.strain"]})
+        row.update({"seed": run["system.seed"], "status": "done", "exit_code": math.nan,
+                    "strain": c["shear.strain"]})
         for q, v in model(c).items():
             noisy = v * math.exp(0.03 * rng.standard_normal())
             row[f"{q}_mean"], row[f"{q}_err"] = noisy, 0.05 * abs(noisy) if v else 0.0
         rows.append(row)
     df = pd.DataFrame(rows)
     for r in range(len(df) - failed, len(df)):
-        df.loc[r, "status"] = "failed (exit 3)"
+        df.loc[r, ["status", "exit_code"]] = ["failed", 3]
         for q in QUANTITIES:
             df.loc[r, [f"{q}_mean", f"{q}_err"]] = np.nan
     df.to_csv(path, index=False)

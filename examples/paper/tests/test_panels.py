@@ -30,7 +30,7 @@ def test_every_panel_of_every_reduced_sweep_is_drawn_as_png_and_pdf(tmp_path, sw
         for ext in ("png", "pdf"):
             f = tmp_path / "fig" / f"{panel.name}.{ext}"
             assert f.is_file() and f.stat().st_size > 5000, f
-    assert "left out runs not done (1 failed (exit 3))" in capsys.readouterr().err
+    assert "left out runs not done (1 failed)" in capsys.readouterr().err
     fits = fit_json(tmp_path, sweep, table)
     assert set(fits) == {p.name for p in select(sweep) if p.fit is not None}
 
@@ -124,3 +124,13 @@ def test_panels_command_lists_the_sweep_of_each_panel(capsys):
     lines = capsys.readouterr().out.split("\n")
     assert "fig4e fig4_mu1 table" in lines and "fig4b fig4b runs" in lines
     assert len(PANELS) == 18
+
+
+@pytest.mark.parametrize("sweep, panel", [("fig2", "fig2a"), ("fig4_mu1", "fig4a_mu1")])
+def test_runs_stopped_at_the_overlap_limit_are_reported_as_jammed(tmp_path, sweep, panel, capsys):
+    table, df = table_for(tmp_path, sweep, failed=1)
+    last = df.iloc[-1]
+    assert cli.main(["fit", panel, str(table)]) == 0
+    out = capsys.readouterr().out
+    lines = [line for line in out.splitlines() if "stopped at the overlap limit" in line]
+    assert len(lines) == 1 and f"{last['system.phi']:g}" in lines[0]

@@ -22,9 +22,15 @@ def table():
 
 
 def test_runs_not_done_are_left_out_and_counted(table):
-    assert table.left_out == {"running": 1, "failed (exit 3)": 1}
+    assert table.left_out == {"running": 1, "failed": 1}
     assert len(table.runs) == 8
-    assert "left out runs not done (1 failed (exit 3), 1 running)" in table.note()
+    assert "left out runs not done (1 failed, 1 running)" in table.note()
+
+
+def test_runs_stopped_by_the_health_check_are_kept_as_jammed(table):
+    assert len(table.stopped) == 1
+    assert table.stopped["active.force"].tolist() == [0.1]
+    assert table.stopped["strain"].tolist() == [0.4]
 
 
 def test_seeds_of_a_state_point_are_combined(table):

@@ -46,11 +46,23 @@ if(DENSA_PYTHON)
            WORKING_DIRECTORY ${DENSA_PAPER_DIR})
   set_tests_properties(PaperPython.Pytest PROPERTIES TIMEOUT 900
                        ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+  # The README's measured table is what examples/readme/readme_table.py makes of the committed
+  # collected table.
+  set(DENSA_README_DIR ${PROJECT_SOURCE_DIR}/examples/readme)
+  add_test(NAME ReadmeTable.Pytest
+           COMMAND ${DENSA_PYTHON} -m pytest -q -p no:cacheprovider test_readme_table.py
+           WORKING_DIRECTORY ${DENSA_README_DIR})
+  set_tests_properties(ReadmeTable.Pytest PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+  add_test(NAME ReadmeTable.MatchesCommittedTable
+           COMMAND ${DENSA_PYTHON} readme_table.py readme_table.csv --check ${PROJECT_SOURCE_DIR}/README.md
+           WORKING_DIRECTORY ${DENSA_README_DIR})
   execute_process(COMMAND ${DENSA_PYTHON} -m flake8 --version RESULT_VARIABLE densa_flake8_rc
                   OUTPUT_QUIET ERROR_QUIET)
   if(densa_flake8_rc EQUAL 0)
     add_test(NAME PaperPython.Flake8 COMMAND ${DENSA_PYTHON} -m flake8
              WORKING_DIRECTORY ${DENSA_PAPER_DIR})
+    add_test(NAME ReadmeTable.Flake8 COMMAND ${DENSA_PYTHON} -m flake8
+             WORKING_DIRECTORY ${DENSA_README_DIR})
   else()
     message(WARNING "flake8 is not installed: examples/paper is not linted "
                     "(bash .ci/install-deps.sh installs it)")

@@ -70,7 +70,16 @@ struct Row {
   std::int64_t seed = 0;
   RunStatus status;
   std::map<std::string, std::pair<double, double>> q;  // quantity -> (mean, err)
+  std::map<std::string, std::string> plateau;          // quantity -> "true", "false", "NaN"
 };
+
+// summary.json's "plateau" of a steady quantity: "true", "false", or "NaN" where it has none (no
+// error bar, or a summary that does not say).
+std::string plateau_text(const nlohmann::json& v) {
+  const auto it = v.find("plateau");
+  if (it == v.end() || !it->is_boolean() || !v.contains("err") || v["err"].is_null()) return "NaN";
+  return it->get<bool>() ? "true" : "false";
+}
 
 }  // namespace
 
@@ -103,6 +112,7 @@ std::string collect_table(const std::string& dir_name, bool by_state) {
           if (!v.is_object()) continue;
           row.q[q] = {json_number(v.value("mean", nlohmann::json())),
                       json_number(v.value("err", nlohmann::json()))};
+          row.plateau[q] = plateau_text(v);
           if (std::find(quantities.begin(), quantities.end(), q) == quantities.end())
             quantities.push_back(q);
         }
@@ -115,10 +125,13 @@ std::string collect_table(const std::string& dir_name, bool by_state) {
   quantities.push_back("xi");
 
   std::string out;
-  auto header = [&](std::vector<std::string> first) {
+  // Per run, <q>_plateau says whether <q>_err reached the blocking plateau (docs/model.md,
+  // "Steady-state statistics"); false marks a lower bound. xi has no error bar of its own.
+  auto header = [&](std::vector<std::string> first, bool plateau) {
     for (const auto& q : quantities) {
       first.push_back(q + "_mean");
       first.push_back(q + "_err");
+      if (plateau && q != "xi") first.push_back(q + "_plateau");
     }
     std::string line;
     for (std::size_t k = 0; k < first.size(); ++k) {
@@ -131,7 +144,7 @@ std::string collect_table(const std::string& dir_name, bool by_state) {
     std::vector<std::string> cols = {"dir"};
     cols.insert(cols.end(), varied.begin(), varied.end());
     for (const char* c : {"seed", "status", "exit_code", "strain"}) cols.push_back(c);
-    header(cols);
+    header(cols, true);
     for (const auto& r : rows) {
       std::string line = cell(r.dir);
       for (const auto& v : r.varied) append(line, cell(v));
@@ -142,6 +155,9 @@ std::string collect_table(const std::string& dir_name, bool by_state) {
         const auto it = r.q.find(q);
         append(line, number(it == r.q.end() ? kNaN : it->second.first));
         append(line, number(it == r.q.end() ? kNaN : it->second.second));
+        if (q == "xi") continue;
+        const auto p = r.plateau.find(q);
+        append(line, p == r.plateau.end() ? std::string("NaN") : p->second);
       }
       out += line + "\n";
     }
@@ -159,7 +175,7 @@ std::string collect_table(const std::string& dir_name, bool by_state) {
   std::vector<std::string> cols = varied;
   cols.push_back("runs");
   cols.push_back("seeds");
-  header(cols);
+  header(cols, false);
   for (const auto& g : groups) {
     std::vector<const Row*> done;
     for (const Row* r : g)

@@ -2,6 +2,7 @@
 // rerun that does nothing, bad input (exit 2, nothing created) and the SLURM submission's
 // failures (no sbatch, a failing sbatch: nothing marked submitted).
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -67,6 +68,16 @@ TEST(SweepCli, SmallLocalSweepRunsEveryRunAndCollectGivesOneRowEach) {
   }
   // The table's numbers are summary.json's, exactly; null there (too few blocks for an error
   // bar) is NaN here.
+  // <q>_plateau is summary.json's plateau where there is an error bar, NaN where there is none.
+  for (const char* q : {"eta_r", "mu", "z", "theta_s"}) {
+    const auto& v = summary["steady"][q];
+    const std::string cell = t.at(2, std::string(q) + "_plateau");
+    if (v["err"].is_null())
+      EXPECT_EQ(cell, "NaN") << q;
+    else
+      EXPECT_EQ(cell, v["plateau"].get<bool>() ? "true" : "false") << q;
+  }
+  EXPECT_EQ(std::count(t.header.begin(), t.header.end(), "xi_plateau"), 0);
   for (const char* q : {"eta_r", "mu", "z"})
     for (const char* part : {"mean", "err"}) {
       const auto& v = summary["steady"][q][part];

@@ -7,7 +7,8 @@ examples/readme/readme_table.toml.
     readme_table.py TABLE.csv --check FILE    exit 1 if FILE's text differs from TABLE's
 
 The markers are the lines `<!-- readme_table: begin -->` and `<!-- readme_table: end -->`.
-A quantity without data prints "n/a"; a run that is not `done` is an error (exit 2).
+A quantity without data prints "n/a"; an error bar whose blocking reached no plateau (a lower
+bound, `<q>_plateau` false) is marked "*"; a run that is not `done` is an error (exit 2).
 """
 import argparse
 import csv
@@ -16,6 +17,9 @@ import sys
 
 BEGIN = "<!-- readme_table: begin -->"
 END = "<!-- readme_table: end -->"
+
+NOTE = ("\n\\* the blocking analysis reached no plateau: the error bar is a lower bound "
+        "([Error bars](#error-bars)).\n")
 
 HEADER = ("| φ | μ_p | lubrication | activity (C_a, F_a, τ_p) | η_r | η_r^c | η_r^h | P | z | n_fc "
           "| μ | Θ_s |\n|---|---|---|---|---|---|---|---|---|---|---|---|")
@@ -27,16 +31,18 @@ def number(row, key):
     return float(text) if text not in ("", None) else math.nan
 
 
-def with_error(mean, err):
-    """mean ± err with err to two significant digits and mean to the same decimal place."""
+def with_error(mean, err, lower_bound=False):
+    """mean ± err with err to two significant digits and mean to the same decimal place; "*"
+    after an error bar that is a lower bound."""
     if math.isnan(mean):
         return "n/a"
     if math.isnan(err) or err <= 1e-12 * abs(mean):   # a constant (rounding noise only)
         return f"{mean:.3g}"
+    mark = "*" if lower_bound else ""
     place = 1 - int(math.floor(math.log10(abs(err))))
     if place <= 0:
-        return f"{round(mean, place):.0f} ± {round(err, place):.0f}"
-    return f"{mean:.{place}f} ± {err:.{place}f}"
+        return f"{round(mean, place):.0f} ± {round(err, place):.0f}{mark}"
+    return f"{mean:.{place}f} ± {err:.{place}f}{mark}"
 
 
 def plain(mean, digits=3):
@@ -65,7 +71,8 @@ def lubrication(row):
 
 
 def table_row(row):
-    q = {k: (number(row, f"{k}_mean"), number(row, f"{k}_err"))
+    q = {k: (number(row, f"{k}_mean"), number(row, f"{k}_err"),
+             row.get(f"{k}_plateau", "") == "false")
          for k in ("eta_r", "eta_r_contact", "eta_r_hydro", "pressure", "z", "n_fc", "mu",
                    "theta_s")}
     cells = [f"{number(row, 'system.phi'):.2f}", f"{number(row, 'contact.friction'):g}",
@@ -115,7 +122,8 @@ def render(path):
             sys.exit(2)
     lines = [HEADER] + [table_row(r) for r in rows]
     sentence = comparison(rows)
-    return "\n".join(lines) + "\n" + ("\n" + sentence + "\n" if sentence else "")
+    note = NOTE if any("*" in line for line in lines[1:]) else ""
+    return "\n".join(lines) + "\n" + note + ("\n" + sentence + "\n" if sentence else "")
 
 
 def splice(text, block, path):

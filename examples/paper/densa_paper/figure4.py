@@ -77,15 +77,21 @@ def plot_a(table):
         keep = _unjammed(table, rows)
         c = col[label]
         text = label
-        if free.ok and not free.at_bound:
+        lo, hi = jamming_bracket(rows[keep]["system.phi"].tolist(),
+                                 rows[~keep]["system.phi"].tolist() + _stopped_phi(table, label))
+        trusted = (free.ok and not free.at_bound
+                   and not (math.isfinite(hi) and free.phi_j.value > hi))
+        if trusted:
             text += (f": $\\phi_J$ = {format_pm(free.phi_j.value, free.phi_j.err)}, "
                      f"$\\beta$ = {format_pm(free.exponent.value, free.exponent.err)}")
+        elif math.isfinite(lo) and math.isfinite(hi):
+            text += f": {lo:g} < $\\phi_J$ ≤ {hi:g}"
         style.points(ax, phi[keep], y[keep], e[keep], color=c, label=text)
         if (~keep).any():
             style.points(ax, phi[~keep], y[~keep], e[~keep], color=c, open_marker=True)
         if np.any(np.isfinite(y)):
             top = max(top, float(np.nanmax(y)))
-        if free.ok and not free.at_bound:
+        if trusted:
             grid = np.linspace(phi[keep].min(), free.phi_j.value, 400)[:-1]
             curve = free.curve(grid)
             shown = curve <= 3 * max(top, style.ETA_JAMMED)
@@ -122,8 +128,26 @@ def fit_a(table):
         if stop:
             results[label]["stopped_phi"] = stop
             text += f"; stopped at the overlap limit (jammed) at phi = {stop}"
+        flowing = rows[_unjammed(table, rows)]["system.phi"].tolist()
+        lo, hi = jamming_bracket(flowing, jammed + stop)
+        results[label]["phi_J_bracket"] = [lo, hi]
+        text += f"; bracket from the grid: {lo:g} < phi_J <= {hi:g}"
+        beyond = [name for name, f in (("beta free", free), ("beta = 2", fixed))
+                  if f.ok and math.isfinite(hi) and f.phi_j.value > hi]
+        if beyond:
+            results[label]["fits_beyond_bracket"] = beyond
+            text += f" (the fit with {' and '.join(beyond)} puts phi_J beyond a jammed state)"
         lines.append(text + (f"; {free.reason}" if free.reason else ""))
     return results, lines
+
+
+def jamming_bracket(flowing, jammed):
+    """(lo, hi): the densest phi that flows and the least dense that jams above it, the grid's
+    own bound on phi_J with no model of the divergence; NaN where the grid has none."""
+    lo = max(flowing) if len(flowing) else math.nan
+    above = [p for p in jammed if not math.isfinite(lo) or p > lo]
+    hi = min(above) if above else math.nan
+    return float(lo), float(hi)
 
 
 def _stopped_phi(table, label):

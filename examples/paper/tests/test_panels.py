@@ -134,3 +134,13 @@ def test_runs_stopped_at_the_overlap_limit_are_reported_as_jammed(tmp_path, swee
     out = capsys.readouterr().out
     lines = [line for line in out.splitlines() if "stopped at the overlap limit" in line]
     assert len(lines) == 1 and f"{last['system.phi']:g}" in lines[0]
+
+
+def test_the_grid_brackets_phi_j_between_the_densest_flowing_and_the_first_jammed_state():
+    from densa_paper.figure4 import jamming_bracket
+    assert jamming_bracket([0.5, 0.54, 0.56], [0.58]) == (0.56, 0.58)
+    assert jamming_bracket([0.5, 0.57], [0.59, 0.55, 0.61]) == (0.57, 0.59)
+    lo, hi = jamming_bracket([0.5, 0.6], [])
+    assert lo == 0.6 and np.isnan(hi)
+    lo, hi = jamming_bracket([], [0.58])
+    assert np.isnan(lo) and hi == 0.58

@@ -52,9 +52,7 @@ struct DriftKernel {
     u += kick_of[cls] * f;
     w += spin_kick_of[cls] * t;
     // Non-affine displacement (for the skin criterion): (u - rate y x) dt.
-    Vec3 na = u;
-    na.x -= rate * position[i].y;
-    displacement[i] += dt * na;
+    displacement[i] += dt * nonaffine_velocity(u, position[i], rate);
     disp2 = std::max(disp2, norm2(displacement[i]));
     Vec3 r = position[i] + dt * u;
     box.wrap(r, u, image[i]);

@@ -115,13 +115,6 @@ class ForceCompute {
   std::int64_t pair_rebalances() const { return ranges_.rebalances(); }
   // Tests and benchmarks: start the following evaluations from these shares.
   void set_pair_shares(std::vector<double> shares) { ranges_.set_shares(std::move(shares)); }
-  // In the header: the particle pass (engine/particle_pass.cpp) inlines them.
-  double drag_coefficient(double radius) const {  // 6 pi eta a
-    return 6.0 * M_PI * viscosity_ * radius;
-  }
-  double rotational_drag_coefficient(double radius) const {  // 8 pi eta a^3
-    return 8.0 * M_PI * viscosity_ * radius * radius * radius;
-  }
 
   // Busy time of the slowest thread over the mean, minus 1, in the pair pass (0: balanced),
   // accumulated since the last reset_load_balance().

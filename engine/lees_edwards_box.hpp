@@ -24,6 +24,14 @@ struct PairImage {
   int y_image = 0;  // j's image is shifted by y_image*L in y (and y_image*offset in x)
 };
 
+// The non-affine velocity u - rate y x: a particle's velocity less the background flow at its
+// position (docs/model.md, "Stress and observables"). Unchanged by a wrap across y (wrap()).
+inline Vec3 nonaffine_velocity(const Vec3& u, const Vec3& r, double rate) {
+  Vec3 na = u;
+  na.x -= rate * r.y;
+  return na;
+}
+
 class LeesEdwardsBox {
  public:
   LeesEdwardsBox() = default;

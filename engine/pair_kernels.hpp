@@ -183,12 +183,16 @@ struct ContactForce {
   bool sliding = false;
 };
 
+// The normal force's magnitude k_n delta, delta = -h the overlap (docs/model.md, "Forces"): the
+// pair loop's contact force, its Coulomb limit and the frames' `fn` (io/frame_builder.cpp).
+inline double normal_force_magnitude(const ContactModel& m, double h) { return m.kn * (-h); }
+
 // The forces of a contact with spring xi (already updated for this step): F_n = k_n delta n,
 // F_t = -k_t xi. The pair loop and the readers of the contact network (stress, frames) both
 // call it, so the force a frame shows is the force the step applied, to the bit.
 inline ContactForce spring_forces(const ContactModel& m, const PairGeometry& g, const Vec3& xi) {
   ContactForce out;
-  const double fn = m.kn * (-g.h);
+  const double fn = normal_force_magnitude(m, g.h);
   out.normal = fn * g.n;
   out.tangential = -m.kt * xi;
   return out;
@@ -215,7 +219,7 @@ inline ContactForce contact_force(const ContactModel& m, const PairGeometry& g, 
   } else {
     const Vec3 ut = du - dot(du, g.n) * g.n;
     xi = rotate_into_tangent_plane(xi, g.n) + dt * ut;
-    const double ft_max = m.friction * (m.kn * (-g.h));
+    const double ft_max = m.friction * normal_force_magnitude(m, g.h);
     const double ft = m.kt * norm(xi);
     if (ft > ft_max) {
       xi *= ft_max / ft;

@@ -4,6 +4,7 @@
 // half kick of velocity Verlet.
 #include <cmath>
 
+#include "engine/drag.hpp"
 #include "engine/force_compute.hpp"
 #include "engine/prefetch.hpp"
 
@@ -61,8 +62,8 @@ bool ForceCompute::particle_pass(ParticleStore& p, const PairList& pairs, const 
   double radius_of[2], drag_of[2], rotational_drag_of[2], kick_of[2], spin_kick_of[2];
   for (int c = 0; c < 2; ++c) {
     radius_of[c] = classes_.radius[c];
-    drag_of[c] = drag_coefficient(classes_.radius[c]);
-    rotational_drag_of[c] = rotational_drag_coefficient(classes_.radius[c]);
+    drag_of[c] = stokes_drag_coefficient(viscosity_, classes_.radius[c]);
+    rotational_drag_of[c] = rotational_drag_coefficient(viscosity_, classes_.radius[c]);
     kick_of[c] = half_kick / classes_.mass[c];
     spin_kick_of[c] = half_kick / classes_.inertia[c];
   }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "engine/drag.hpp"
 #include "engine/drift.hpp"
 #include "engine/drift_kernel.hpp"
 #include "engine/errors.hpp"
@@ -106,7 +107,8 @@ void Simulation::validate(const Parameters& p) {
   const double dt = p.run.dt > 0.0 ? p.run.dt : default_time_step(p);
   const double a_min = std::min(p.system.radius_small, p.system.radius_large);
   const double active_speed =
-      p.active.fraction > 0.0 ? p.active.force / (6.0 * M_PI * p.fluid.viscosity * a_min) : 0.0;
+      p.active.fraction > 0.0 ? p.active.force / stokes_drag_coefficient(p.fluid.viscosity, a_min)
+                              : 0.0;
   if (!(std::max(p.shear.rate * L, active_speed) * dt < 0.5 * a_min))
     throw InputError(fmt::format(
         "shear.rate = {} or active.force = {} moves a sphere by more than half a radius per "

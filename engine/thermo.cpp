@@ -57,10 +57,8 @@ std::vector<Vec3> nonaffine_velocities(const Simulation& sim) {
   const auto& p = sim.particles();
   std::vector<Vec3> v(p.size());
   const double rate = sim.params().shear.rate;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    v[i] = p.velocity[i];
-    v[i].x -= rate * p.position[i].y;
-  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    v[i] = nonaffine_velocity(p.velocity[i], p.position[i], rate);
   return v;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/drag.hpp"
 #include "engine/pair_kernels.hpp"
 #include "engine/particle_store.hpp"
 
@@ -13,16 +14,17 @@ TimeScales time_scales(const Parameters& p) {
   const double as = std::min(p.system.radius_small, p.system.radius_large);
   const double ms = sphere_mass(p.system.density, as);
   t.contact = M_PI * std::sqrt(0.5 * ms / p.contact.kn);
-  t.drag = ms / (6.0 * M_PI * p.fluid.viscosity * as);
+  t.drag = ms / stokes_drag_coefficient(p.fluid.viscosity, as);
   t.lubrication = 1e300;
   if (p.lubrication.enabled) {
+    const LubricationModel lubrication{p.fluid.viscosity, p.lubrication.h_cut, p.lubrication.h_min};
     const double radii[2] = {p.system.radius_small, p.system.radius_large};
     for (double ai : radii)
       for (double aj : radii) {
         const double mi = sphere_mass(p.system.density, ai), mj = sphere_mass(p.system.density, aj);
         const double m_red = mi * mj / (mi + mj);
-        const double h = p.lubrication.h_min * std::min(ai, aj);
-        const double xa = lubrication_squeeze_prefactor(p.fluid.viscosity, ai, aj) / h;
+        // X_A at the floor h_min a', the stiffest squeeze resistance
+        const double xa = pair_constants(ai, aj, lubrication).squeeze_at_floor;
         t.lubrication = std::min(t.lubrication, m_red / xa);
       }
   }

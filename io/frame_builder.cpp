@@ -1,6 +1,8 @@
 #include "io/frame_builder.hpp"
 
+#include "engine/lees_edwards_box.hpp"
 #include "engine/pair_forces.hpp"
+#include "engine/pair_kernels.hpp"
 
 namespace densa::io {
 
@@ -41,9 +43,7 @@ Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
   for (std::size_t i = 0; i < n; ++i) {
     out.position[i] = arr(p.position[i]);
     out.velocity[i] = arr(p.velocity[i]);
-    engine::Vec3 na = p.velocity[i];
-    na.x -= rate * p.position[i].y;
-    out.nonaffine_velocity[i] = arr(na);
+    out.nonaffine_velocity[i] = arr(engine::nonaffine_velocity(p.velocity[i], p.position[i], rate));
     out.unwrapped[i] = arr(sim.box().unwrap(p.position[i], p.image[i]));
     out.nonaffine_displacement[i] = arr(p.nonaffine_before_build[i] + p.displacement[i]);
     out.omega[i] = arr(p.omega[i]);
@@ -59,7 +59,7 @@ Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
   }
 
   ContactFrame& c = f.contacts;
-  const double kn = sim.params().contact.kn;
+  const engine::ContactModel& contact_model = sim.forces().contact_model();
   for (std::size_t k = 0; k < pairs.size() && k < pf.state.size(); ++k) {
     const std::uint8_t state = pf.state[k];
     const bool contact = state & engine::kPairContact;
@@ -80,7 +80,7 @@ Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
     if (contact) {
       const engine::ContactForce cf = sim.forces().contact_forces(p, pairs, sim.box(), k);
       force = cf.normal + cf.tangential;
-      fn = kn * overlap;
+      fn = engine::normal_force_magnitude(contact_model, -overlap);
       ft = engine::norm(cf.tangential);
     }
     c.force.push_back(arr(force));

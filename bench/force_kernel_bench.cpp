@@ -1,8 +1,8 @@
 // Micro-benchmarks of each force kernel alone, parameterised by N and phi (x100) like
 // bench/engine_bench.cpp (bench/bench_systems.hpp), on the state of a packed system (the full
 // model: lubrication, mu_p = 1, 30 % active, dt = 2e-3, after 100 steps):
-// - the pair pass's kernels (engine/pair_kernels.hpp, engine/batch_resistances.hpp,
-//   engine/batch_log.hpp) in the order the pass runs them (engine/pair_pass.cpp), over the
+// - the pair pass's kernels (engine/pair_kernels.hpp and its batched twins,
+//   engine/pair_kernels_batch.hpp) in the order the pass runs them (engine/pair_pass.cpp), over the
 //   system's first kWindow listed pairs, whose data fit in L2 at every N (so the mix of
 //   contacts, lubricated pairs and pairs apart is the state's own, and no load waits for
 //   memory). Each kernel is fed the inputs the earlier stages computed (precomputed here,
@@ -27,9 +27,8 @@
 #include <vector>
 
 #include "bench/bench_systems.hpp"
-#include "engine/batch_log.hpp"
-#include "engine/batch_resistances.hpp"
 #include "engine/pair_kernels.hpp"
+#include "engine/pair_kernels_batch.hpp"
 #include "engine/simulation.hpp"
 
 namespace {
@@ -147,8 +146,6 @@ void BM_PairResistances(benchmark::State& state) {
   const PairSamples& s = samples(state);
   const std::size_t np = s.d2.size();
   double d2[kBatch + 1], d[kBatch + 1], inv_d[kBatch + 1], xa[kBatch + 1], ya[kBatch + 1];
-  double log_arg[kBatch + 1], log_val[kBatch + 1];
-  std::uint32_t log_of[kBatch + 1];
   int cls[kBatch + 1];
   bool lub_on[kBatch + 1];
   for (auto _ : state) {
@@ -159,11 +156,7 @@ void BM_PairResistances(benchmark::State& state) {
         d2[q] = s.d2[kb + q];
         cls[q] = s.cls[kb + q];
       }
-      const std::size_t n_log =
-          eng::batch_resistances(s.table, d2, cls, m, d, inv_d, xa, ya, lub_on, log_arg, log_of);
-      eng::log_batch(log_arg, log_val, n_log);
-      for (std::size_t q = 0; q < n_log; ++q)
-        ya[log_of[q]] = s.table[cls[log_of[q]]].shear_prefactor * log_val[q];
+      eng::batch_lubrication_resistances<kBatch>(s.table, d2, cls, m, d, inv_d, xa, ya, lub_on);
       for (std::size_t q = 0; q < m; ++q) sum += lub_on[q] ? xa[q] + ya[q] + inv_d[q] : d[q];
     }
     benchmark::DoNotOptimize(sum);

@@ -14,6 +14,7 @@
 
 #include <cmath>
 
+#include "engine/batch_log.hpp"
 #include "engine/vec3.hpp"
 
 namespace densa::engine {
@@ -58,6 +59,11 @@ struct PairConstants {
   double shear_at_floor = 0.0;     // Y_A at h = h_min a'
 };
 
+// Y_A = shear_prefactor ln(a'/h) from the logarithm ln(a'/h).
+inline double shear_resistance_from_log(const PairConstants& c, double log_a_over_h) {
+  return c.shear_prefactor * log_a_over_h;
+}
+
 // reach = a_i + a_j + h_cut a' with lubrication, a_i + a_j (contact only) without.
 inline PairConstants pair_constants(double ai, double aj, const LubricationModel& m,
                                     bool lubrication = true) {
@@ -74,7 +80,8 @@ inline PairConstants pair_constants(double ai, double aj, const LubricationModel
   c.squeeze_prefactor = lubrication_squeeze_prefactor(m.viscosity, ai, aj);
   c.shear_prefactor = lubrication_shear_prefactor(m.viscosity, ai, aj);
   c.squeeze_at_floor = c.squeeze_prefactor / c.lub_gap_floor;
-  c.shear_at_floor = c.shear_prefactor * std::log(c.a_min / c.lub_gap_floor);
+  // (std::log: a constant of the table, the same for the one-pair and the batched kernels)
+  c.shear_at_floor = shear_resistance_from_log(c, std::log(c.a_min / c.lub_gap_floor));
   return c;
 }
 
@@ -130,7 +137,10 @@ enum class LubricationRegime { none, floor, gap };
 
 // The resistances at gap h, X_A = squeeze_prefactor / h and Y_A = shear_prefactor ln(a'/h)
 // with h <- max(h, h_min a'), in two steps, so that a loop can take the logarithms of a batch
-// together: this sets xa, and ya at the floor; in the gap, Y_A = shear_prefactor ln(log_arg).
+// together: this sets xa, and ya at the floor; in the gap, Y_A = shear_resistance_from_log of
+// ln(log_arg). The pair loop runs the batched twins of these three functions,
+// engine/pair_kernels_batch.hpp, which give the same bits (tests/pair_kernels_batch_test.cpp):
+// a change here is made there too.
 inline LubricationRegime lubrication_regime(const PairConstants& c, double h, double& xa,
                                             double& ya, double& log_arg) {
   if (h > c.lub_gap_cut) return LubricationRegime::none;
@@ -145,11 +155,12 @@ inline LubricationRegime lubrication_regime(const PairConstants& c, double h, do
   return LubricationRegime::floor;
 }
 
-// Both steps for one pair; false (no lubrication) for h > h_cut a'.
+// Both steps for one pair; false (no lubrication) for h > h_cut a'. The logarithm is the
+// batched loop's (log_as_batch, engine/batch_log.hpp).
 inline bool lubrication_resistances(const PairConstants& c, double h, double& xa, double& ya) {
   double log_arg = 1.0;
   const LubricationRegime regime = lubrication_regime(c, h, xa, ya, log_arg);
-  if (regime == LubricationRegime::gap) ya = c.shear_prefactor * std::log(log_arg);
+  if (regime == LubricationRegime::gap) ya = shear_resistance_from_log(c, log_as_batch(log_arg));
   return regime != LubricationRegime::none;
 }
 

@@ -6,9 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/batch_log.hpp"
-#include "engine/batch_resistances.hpp"
 #include "engine/force_compute.hpp"
+#include "engine/pair_kernels_batch.hpp"
 #include "engine/prefetch.hpp"
 
 namespace densa::engine {
@@ -184,15 +183,9 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
           d2[q] = norm2(img.r);
         }
         // 2. d, 1/d and the lubrication resistances X_A, Y_A (docs/model.md, "Forces") of pairs in
-        // range, without a branch on the regime (engine/batch_resistances.hpp); the logarithms of
-        // Y_A two at a time (log_batch)
-        double log_arg[kPairBatch + 1], log_val[kPairBatch + 1];
-        std::uint32_t log_of[kPairBatch + 1];
-        const std::size_t n_log =
-            batch_resistances(table, d2, cls, m, d, inv_d, xa, ya, lub_on, log_arg, log_of);
-        log_batch(log_arg, log_val, n_log);
-        for (std::size_t s = 0; s < n_log; ++s)
-          ya[log_of[s]] = table[cls[log_of[s]]].shear_prefactor * log_val[s];
+        // range, without a branch on the regime, the logarithms of Y_A two at a time: the
+        // batched twin of lubrication_resistances (engine/pair_kernels_batch.hpp)
+        batch_lubrication_resistances<kPairBatch>(table, d2, cls, m, d, inv_d, xa, ya, lub_on);
         // 3. forces
         for (std::size_t q = 0; q < m; ++q) {
           const std::size_t k = kb + q;

@@ -53,6 +53,21 @@ TEST(BatchLog, IsStdLogWithinFourUlpForEveryBatchLength) {
   EXPECT_EQ(zero[0], 0.0);
 }
 
+// log_as_batch(x) is what log_batch gives for x in either lane, whatever the other lane holds.
+TEST(BatchLog, OneValueIsEitherLaneOfTheBatch) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> exponent(-1.0, 4.0);
+  for (int round = 0; round < 20000; ++round) {
+    const double x = std::pow(10.0, exponent(rng)), other = std::pow(10.0, exponent(rng));
+    double first[2] = {x, other}, second[2] = {other, x}, y1[2] = {}, y2[2] = {};
+    engine::log_batch(first, y1, 2);
+    engine::log_batch(second, y2, 2);
+    const double one = engine::log_as_batch(x);
+    ASSERT_EQ(y1[0], one) << "ln(" << x << ") beside " << other;
+    ASSERT_EQ(y2[1], one) << "ln(" << x << ") beside " << other;
+  }
+}
+
 TEST(Lubrication, RegimeNamesWhereTheGapLiesAndGivesTheOnePairResistances) {
   engine::LubricationModel m{0.1, 0.5, 1e-3};
   const auto c = engine::pair_constants(1.0, 1.4, m);
@@ -72,7 +87,7 @@ TEST(Lubrication, RegimeNamesWhereTheGapLiesAndGivesTheOnePairResistances) {
     EXPECT_EQ(on, k.regime != engine::LubricationRegime::none);
     if (k.regime == engine::LubricationRegime::gap) {
       EXPECT_EQ(arg, c.a_min / k.h);
-      ya = c.shear_prefactor * std::log(arg);
+      ya = c.shear_prefactor * engine::log_as_batch(arg);
     }
     if (on) {
       EXPECT_EQ(xa, xa1);
@@ -83,7 +98,7 @@ TEST(Lubrication, RegimeNamesWhereTheGapLiesAndGivesTheOnePairResistances) {
 
 // A lattice of spheres with gaps spread over the lubrication range, some touching, moving and
 // spinning across a sheared box: the lubrication force the pair loop records for each pair is
-// the one-pair kernel's, to the logarithm's last bits.
+// the one-pair kernel's, to the bit.
 TEST(Lubrication, PairLoopAppliesTheOnePairKernel) {
   engine::Parameters p;
   p.contact.friction = 0.5;
@@ -112,7 +127,6 @@ TEST(Lubrication, PairLoopAppliesTheOnePairKernel) {
   forces.compute(store, pairs, box, engine::Activity{}, 0.0, 1e-4, 0.0, /*detail=*/true);
   const auto& pf = forces.pair_forces();
   int gaps = 0;
-  double worst = 0.0;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     if (!(pf.state[k] & engine::kPairLubrication) || (pf.state[k] & engine::kPairContact)) continue;
     const std::uint32_t i = pairs.first()[k], j = pairs.second()[k];
@@ -126,11 +140,12 @@ TEST(Lubrication, PairLoopAppliesTheOnePairKernel) {
     ASSERT_TRUE(engine::lubrication_force(c, g, du, f));
     const Vec3 expected = f.squeeze + f.shear;
     ASSERT_GT(norm(expected), 0.0);
-    worst = std::max(worst, norm(pf.hydro[k] - expected) / norm(expected));
+    EXPECT_EQ(pf.hydro[k].x, expected.x) << "pair " << k;
+    EXPECT_EQ(pf.hydro[k].y, expected.y) << "pair " << k;
+    EXPECT_EQ(pf.hydro[k].z, expected.z) << "pair " << k;
     ++gaps;
   }
   EXPECT_GT(gaps, 50);
-  EXPECT_LT(worst, 1e-13);
 }
 
 }  // namespace

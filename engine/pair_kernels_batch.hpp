@@ -1,16 +1,24 @@
-// Stage 2 of the batched pair loop (engine/pair_pass.cpp): for each pair of a batch, the centre
-// distance d = |r_ij|, 1/d and the lubrication resistances X_A, Y_A (docs/model.md, "Forces"),
-// without a branch on where the pair's gap lies.
+// The lubrication resistances of engine/pair_kernels.hpp for a batch of pairs at once: the
+// batched pair loop's stage 2 (engine/pair_pass.cpp). The formulas are those of the one-pair
+// kernels, its twins in pair_kernels.hpp (docs/model.md, "Forces"):
+//   lubrication_regime         <-> batch_lubrication_regimes (d, 1/d, X_A, Y_A at the floor,
+//                                  which pairs need a logarithm)
+//   shear_resistance_from_log  <-> batch_shear_in_gap (Y_A = shear_prefactor ln(a'/h) in the
+//                                  gap, its logarithms two at a time by log_batch)
+//   lubrication_resistances    <-> batch_lubrication_resistances (both)
+// with the same operations in the same order on each lane, so the same bits:
+// tests/pair_kernels_batch_test.cpp pins every output of a batch to the one-pair kernels' over
+// the whole range of gaps (beyond h_cut a', in the gap, at and below the floor h_min a', in an
+// overlap), both size classes and every batch length. A change of a formula changes both.
 //
-// Why without a branch: whether a pair is in range, in the gap or at the floor h_min a' changes
+// Why a batch without a branch: whether a pair is in range, in the gap or at the floor changes
 // from pair to pair with no pattern a predictor can learn, except by remembering the whole list.
 // At N = 10^3 it does remember it from one step to the next (about 5000 pairs); from N ~ 10^4 on
 // it cannot, and without these branches the pair pass takes 0.78 of its time there (at
 // N = 10^4-10^5; densa_microbench --benchmark_filter='BM_Step/full/1000/56|TenSystems' shows
 // what the remaining branches cost; docs/performance.md, "The pair pass"). Two pairs at a time
-// with SSE2 masks, the same operations as lubrication_regime() on each lane
-// (h = d - (a_i + a_j); X_A = (X_A h) / h in the gap, X_A(h_min a') and Y_A(h_min a') at the
-// floor), so the same bits.
+// with SSE2 masks (h = d - (a_i + a_j); X_A = (X_A h) / h in the gap, X_A(h_min a') and
+// Y_A(h_min a') at the floor); without SSE2 the one-pair kernel itself, pair by pair.
 #pragma once
 
 #include <cmath>
@@ -18,11 +26,12 @@
 #include <cstdint>
 #include <limits>
 
+#include "engine/batch_log.hpp"
 #include "engine/pair_kernels.hpp"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
-#define DENSA_BATCH_RESISTANCES_SSE2 1
+#define DENSA_PAIR_KERNELS_BATCH_SSE2 1
 #endif
 
 namespace densa::engine {
@@ -31,16 +40,16 @@ namespace densa::engine {
 // For each pair in range (d2 < reach2): d[q], inv_d[q], X_A in xa[q], and, at the floor, Y_A in
 // ya[q]; lub_on[q] when lubrication acts (gap or floor). A pair in the gap lists the argument
 // a'/h of its logarithm in log_arg and its index q in log_of; Y_A = shear_prefactor ln(a'/h)
-// is left to the caller (log_batch). Returns the number of logarithms. For a pair out of range
+// is left to batch_shear_in_gap. Returns the number of logarithms. For a pair out of range
 // xa = ya = 0 and lub_on = false; d and inv_d are then unspecified.
 // Room: every array for m rounded up to even; when m is odd, d2[m] and cls[m] are written (the
 // padding lane is out of range) and log_arg, log_of have room for one more.
-inline std::size_t batch_resistances(const PairConstants* table, double* d2, int* cls,
-                                     std::size_t m, double* d, double* inv_d, double* xa,
-                                     double* ya, bool* lub_on, double* log_arg,
-                                     std::uint32_t* log_of) {
+inline std::size_t batch_lubrication_regimes(const PairConstants* table, double* d2, int* cls,
+                                             std::size_t m, double* d, double* inv_d, double* xa,
+                                             double* ya, bool* lub_on, double* log_arg,
+                                             std::uint32_t* log_of) {
   std::size_t n_log = 0;
-#ifdef DENSA_BATCH_RESISTANCES_SSE2
+#ifdef DENSA_PAIR_KERNELS_BATCH_SSE2
   if (m & 1U) {
     d2[m] = std::numeric_limits<double>::infinity();
     cls[m] = 0;
@@ -98,6 +107,31 @@ inline std::size_t batch_resistances(const PairConstants* table, double* d2, int
   }
 #endif
   return n_log;
+}
+
+// Y_A = shear_prefactor ln(a'/h) of the n_log pairs in the gap that batch_lubrication_regimes
+// listed (argument log_arg[s] of pair log_of[s]), into ya. log_arg has room for n_log rounded up
+// to even, log_val likewise (scratch).
+inline void batch_shear_in_gap(const PairConstants* table, const int* cls, double* log_arg,
+                               double* log_val, const std::uint32_t* log_of, std::size_t n_log,
+                               double* ya) {
+  log_batch(log_arg, log_val, n_log);
+  for (std::size_t s = 0; s < n_log; ++s)
+    ya[log_of[s]] = shear_resistance_from_log(table[cls[log_of[s]]], log_val[s]);
+}
+
+// The whole stage for m <= kCapacity pairs: for each pair in range (d2 < reach2) d, 1/d, and
+// lub_on with X_A in xa and Y_A in ya, as lubrication_resistances gives them; for a pair out of
+// range xa = ya = 0, lub_on = false. Room as batch_lubrication_regimes.
+template <std::size_t kCapacity>
+inline void batch_lubrication_resistances(const PairConstants* table, double* d2, int* cls,
+                                          std::size_t m, double* d, double* inv_d, double* xa,
+                                          double* ya, bool* lub_on) {
+  double log_arg[kCapacity + 1], log_val[kCapacity + 1];
+  std::uint32_t log_of[kCapacity + 1];
+  const std::size_t n_log =
+      batch_lubrication_regimes(table, d2, cls, m, d, inv_d, xa, ya, lub_on, log_arg, log_of);
+  batch_shear_in_gap(table, cls, log_arg, log_val, log_of, n_log, ya);
 }
 
 }  // namespace densa::engine

@@ -11,8 +11,8 @@
 #include <optional>
 
 #include "engine/errors.hpp"
-#include "engine/mean_square_displacement.hpp"
-#include "engine/velocity_correlation.hpp"
+#include "engine/observables/mean_square_displacement.hpp"
+#include "engine/observables/velocity_correlation.hpp"
 #include "io/pvd_collection.hpp"
 #include "io/summary.hpp"
 #include "io/vtu_reader.hpp"

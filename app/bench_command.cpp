@@ -16,7 +16,7 @@
 #include "app/commands.hpp"
 #include "app/thread_count.hpp"
 #include "engine/errors.hpp"
-#include "engine/pair_forces.hpp"
+#include "engine/force_pass/pair_forces.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
@@ -177,7 +177,8 @@ std::unique_ptr<engine::Simulation> load_case(const std::string& c, const BenchA
     if (!args.overrides.empty())
       throw InputError(fmt::format("--set cannot change the physics of checkpoint case {}", c));
     // A checkpoint keeps its pair list's order, not its near and far segments
-    // (engine/pair_list.hpp): the list is rebuilt, so that the timed steps take it as a run does.
+    // (engine/neighbors/pair_list.hpp): the list is rebuilt, so that the timed steps take it as a
+    // run does.
     auto sim = io::read_checkpoint(c).sim;
     sim->refresh();
     return sim;

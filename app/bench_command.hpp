@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/parallel/prefetch.hpp"
 #include "engine/parameters.hpp"
-#include "engine/prefetch.hpp"
 
 namespace densa::app {
 

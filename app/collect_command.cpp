@@ -14,7 +14,7 @@
 #include "app/run_status.hpp"
 #include "app/sweep_dir.hpp"
 #include "engine/errors.hpp"
-#include "engine/thermo.hpp"
+#include "engine/observables/thermo.hpp"
 #include "io/summary.hpp"
 
 namespace densa::app {

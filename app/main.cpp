@@ -7,10 +7,10 @@
 #include "app/commands.hpp"
 #include "app/render_hook.hpp"
 #include "engine/errors.hpp"
-#include "engine/huge_pages.hpp"
+#include "engine/parallel/huge_pages.hpp"
 
 int main(int argc, char** argv) {
-  densa::engine::map_large_allocations();  // the peak RSS (engine/huge_pages.hpp)
+  densa::engine::map_large_allocations();  // the peak RSS (engine/parallel/huge_pages.hpp)
   CLI::App app{"densa: sheared dense suspensions of frictional and active spheres"};
   app.set_version_flag("--version", std::string("densa ") + DENSA_VERSION);
   app.require_subcommand(1);

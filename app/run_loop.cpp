@@ -13,7 +13,7 @@
 #include "app/steady_report.hpp"
 #include "app/stop_signal.hpp"
 #include "engine/errors.hpp"
-#include "engine/thermo.hpp"
+#include "engine/observables/thermo.hpp"
 #include "io/config.hpp"
 #include "io/frame_builder.hpp"
 #include "io/summary.hpp"

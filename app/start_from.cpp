@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "engine/activity.hpp"
 #include "engine/errors.hpp"
+#include "engine/physics/activity.hpp"
 #include "io/checkpoint.hpp"
 
 namespace densa::app {

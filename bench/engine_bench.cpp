@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "bench/bench_systems.hpp"
-#include "engine/cell_list.hpp"
-#include "engine/drift.hpp"
+#include "engine/force_pass/drift.hpp"
+#include "engine/neighbors/cell_list.hpp"
+#include "engine/observables/stress.hpp"
+#include "engine/observables/thermo.hpp"
 #include "engine/simulation.hpp"
-#include "engine/stress.hpp"
-#include "engine/thermo.hpp"
 
 namespace {
 
@@ -182,12 +182,12 @@ void BM_StepTenSystemsInTurn(benchmark::State& state) {
 BENCHMARK(BM_StepTenSystemsInTurn)->Args({1000, 56})->Unit(benchmark::kMicrosecond);
 
 // The step's two passes over particles alone, on one thread, each on a packed system of its own
-// (they change its state): the per-particle pass (engine/particle_pass.cpp: the pair sums, drag,
-// activity, external force and the closing half kick) and the drift (engine/drift.cpp: the
-// opening half kick, the move and the skin's displacement). In a step they follow the pair pass,
-// which has just had the same particles in cache; alone, they read them from wherever the
-// previous pass left them, so from N = 10^4 up their arrays come from L3 and memory.
-// per_particle: seconds per particle (printed in ns).
+// (they change its state): the per-particle pass (engine/force_pass/particle_pass.cpp: the pair
+// sums, drag, activity, external force and the closing half kick) and the drift
+// (engine/force_pass/drift.cpp: the opening half kick, the move and the skin's displacement). In a
+// step they follow the pair pass, which has just had the same particles in cache; alone, they read
+// them from wherever the previous pass left them, so from N = 10^4 up their arrays come from L3 and
+// memory. per_particle: seconds per particle (printed in ns).
 Simulation& own_system_for(std::int64_t n, std::int64_t phi100, const std::string& user) {
   static std::map<std::tuple<std::int64_t, std::int64_t, std::string>, std::unique_ptr<Simulation>>
       cache;

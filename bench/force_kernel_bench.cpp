@@ -1,16 +1,16 @@
 // Micro-benchmarks of each force kernel alone, parameterised by N and phi (x100) like
 // bench/engine_bench.cpp (bench/bench_systems.hpp), on the state of a packed system (the full
 // model: lubrication, mu_p = 1, 30 % active, dt = 2e-3, after 100 steps):
-// - the pair pass's kernels (engine/pair_kernels.hpp and its batched twins,
-//   engine/pair_kernels_batch.hpp) in the order the pass runs them (engine/pair_pass.cpp), over the
-//   system's first kWindow listed pairs, whose data fit in L2 at every N (so the mix of
-//   contacts, lubricated pairs and pairs apart is the state's own, and no load waits for
-//   memory). Each kernel is fed the inputs the earlier stages computed (precomputed here,
-//   outside the timing), so it measures its own arithmetic and branches. Items are the pairs it
-//   sees: all listed pairs of the window for the images and the resistances, those in range for
-//   the geometry and the surface velocity, the lubricated ones for the lubrication force, the
-//   touching ones for the contact force; the counter per_listed_pair is the time over the
-//   window's listed pairs. The sum of the six per_listed_pair, against BM_Step's pair_us per
+// - the pair pass's kernels (engine/physics/pair_kernels.hpp and its batched twins,
+//   engine/physics/pair_kernels_batch.hpp) in the order the pass runs them
+//   (engine/force_pass/pair_pass.cpp), over the system's first kWindow listed pairs, whose data fit
+//   in L2 at every N (so the mix of contacts, lubricated pairs and pairs apart is the state's own,
+//   and no load waits for memory). Each kernel is fed the inputs the earlier stages computed
+//   (precomputed here, outside the timing), so it measures its own arithmetic and branches. Items
+//   are the pairs it sees: all listed pairs of the window for the images and the resistances, those
+//   in range for the geometry and the surface velocity, the lubricated ones for the lubrication
+//   force, the touching ones for the contact force; the counter per_listed_pair is the time over
+//   the window's listed pairs. The sum of the six per_listed_pair, against BM_Step's pair_us per
 //   listed pair at the same N and phi, says how much of the pass is its arithmetic and how much
 //   waiting for memory (docs/performance.md, "Profiling a run", the kernels alone);
 // - the activity's run directions, per active particle and step, and a tumble's new direction.
@@ -27,15 +27,15 @@
 #include <vector>
 
 #include "bench/bench_systems.hpp"
-#include "engine/pair_kernels.hpp"
-#include "engine/pair_kernels_batch.hpp"
+#include "engine/physics/pair_kernels.hpp"
+#include "engine/physics/pair_kernels_batch.hpp"
 #include "engine/simulation.hpp"
 
 namespace {
 
 namespace eng = densa::engine;
 
-constexpr std::size_t kBatch = 32;     // the pair pass's batch (engine/pair_pass.cpp)
+constexpr std::size_t kBatch = 32;     // the pair pass's batch (engine/force_pass/pair_pass.cpp)
 constexpr std::size_t kWindow = 5000;  // listed pairs per benchmark (those of N = 10^3)
 
 // The benchmarked system's pairs, and what each stage of the pass computes for them.

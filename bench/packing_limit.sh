@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # How dense the initial packing can be: for each N, volume fraction and seed, `densa run` to
 # strain 0 (the packing alone) and the largest overlap it starts with (thermo.csv's first
-# max_overlap, in a') or its refusal. The measurement behind engine/packing.hpp's
+# max_overlap, in a') or its refusal. The measurement behind engine/state/packing.hpp's
 # max_packing_phi (docs/model.md, "Dynamics"):
 #
 #   bash bench/packing_limit.sh [DENSA] [N...]     # default build/densa, N = 500 1000

@@ -50,14 +50,14 @@ struct ActiveParams {
 };
 
 struct RunParams {
-  double dt = 0.0;                // 0: derived from the parameters (engine/time_step.hpp)
+  double dt = 0.0;                // 0: derived from the parameters (engine/state/time_step.hpp)
   std::int64_t threads = 0;       // 0: OpenMP default
   double skin = 0.2;              // Verlet skin, in units of radius_small
   double max_overlap = 0.2;       // explosion threshold, overlap / a'
   bool force = false;             // accept a time step beyond the stability limit
   std::int64_t sort_every = 20;   // spatial sort every this many neighbour rebuilds (0: never)
   std::string prefetch = "auto";  // software prefetch in the force pass: "auto" (by size), "on",
-                                  // "off" (engine/prefetch.hpp; never changes the results)
+                                  // "off" (engine/parallel/prefetch.hpp; never changes the results)
 };
 
 struct OutputParams {

@@ -1,5 +1,5 @@
 #include "engine/simulation.hpp"
-#include "engine/parallel.hpp"
+#include "engine/parallel/parallel.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -8,13 +8,13 @@
 #include <cmath>
 #include <numeric>
 
-#include "engine/drag.hpp"
-#include "engine/drift.hpp"
-#include "engine/drift_kernel.hpp"
 #include "engine/errors.hpp"
-#include "engine/packing.hpp"
-#include "engine/prefetch.hpp"
-#include "engine/time_step.hpp"
+#include "engine/force_pass/drift.hpp"
+#include "engine/parallel/prefetch.hpp"
+#include "engine/physics/drag.hpp"
+#include "engine/physics/drift_kernel.hpp"
+#include "engine/state/packing.hpp"
+#include "engine/state/time_step.hpp"
 
 namespace densa::engine {
 
@@ -380,7 +380,7 @@ void Simulation::advance(bool fuse_next) {
   } else {
     // Opening half kick and drift of velocity Verlet (docs/model.md, "Dynamics"):
     // u += dt/2 F/m, w += dt/2 T/I, r += dt u. Run by the force pass's threads in its parallel
-    // region, before the pair pass (engine/drift.hpp): one region per step.
+    // region, before the pair pass (engine/force_pass/drift.hpp): one region per step.
     forces_.prepare(p, pairs_);  // the masses, for a store just restored
     Drift drift(p, forces_.pair_ranges(), forces_.size_classes(), box_, dt_, params_.shear.rate,
                 drift_result_, [this](double max_disp2) { return needs_rebuild(max_disp2); });

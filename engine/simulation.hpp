@@ -10,14 +10,14 @@
 
 #include <cstdint>
 
-#include "engine/activity.hpp"
-#include "engine/drift.hpp"
-#include "engine/force_compute.hpp"
-#include "engine/kernel_timers.hpp"
-#include "engine/lees_edwards_box.hpp"
-#include "engine/pair_list.hpp"
+#include "engine/force_pass/drift.hpp"
+#include "engine/force_pass/force_compute.hpp"
+#include "engine/neighbors/pair_list.hpp"
+#include "engine/parallel/kernel_timers.hpp"
 #include "engine/parameters.hpp"
-#include "engine/particle_store.hpp"
+#include "engine/physics/activity.hpp"
+#include "engine/state/lees_edwards_box.hpp"
+#include "engine/state/particle_store.hpp"
 
 namespace densa::engine {
 
@@ -34,10 +34,10 @@ class Simulation {
 
   void step();
   // n steps. Inside the batch each step's particle pass also takes the next step's opening half
-  // kick and drift, particle by particle (engine/drift_kernel.hpp): one pass over the particles
-  // and one barrier fewer per step, the same bits as n calls of step(). Only the state at the
-  // end is one to read. run_steps(n) records the pair detail as set_pair_detail() says, on every
-  // step; run_steps(n, detail_at_end) on none but the last, and there only if detail_at_end.
+  // kick and drift, particle by particle (engine/physics/drift_kernel.hpp): one pass over the
+  // particles and one barrier fewer per step, the same bits as n calls of step(). Only the state at
+  // the end is one to read. run_steps(n) records the pair detail as set_pair_detail() says, on
+  // every step; run_steps(n, detail_at_end) on none but the last, and there only if detail_at_end.
   // If a step fails (PhysicsError) with a non-finite force, the other particles have taken the
   // next step's drift; with too large an overlap, none has.
   void run_steps(std::int64_t n);
@@ -53,7 +53,7 @@ class Simulation {
   // the run loop turns it on only for the steps it observes (docs/performance.md).
   void set_pair_detail(bool on) { pair_detail_ = on; }
   // Tests and benchmarks: the threads' shares of the pair list from the next step on (they are
-  // rebalanced from there; the results do not depend on them, engine/pair_ranges.hpp).
+  // rebalanced from there; the results do not depend on them, engine/parallel/pair_ranges.hpp).
   void set_pair_shares(std::vector<double> shares) { forces_.set_pair_shares(std::move(shares)); }
   // Start a new window for ForceCompute::pair_load_imbalance().
   void reset_load_balance() { forces_.reset_load_balance(); }
@@ -97,8 +97,8 @@ class Simulation {
  private:
   // Forces for the current state, into the store and the timers; half_kick > 0 also applies
   // u += half_kick F/m, w += half_kick T/I (the closing half kick of a step); detail: fill the
-  // per-pair detail arrays (engine/pair_forces.hpp); spring_dt: the time over which the contact
-  // springs grow by the tangential surface velocity (dt, or 0 for refresh()).
+  // per-pair detail arrays (engine/force_pass/pair_forces.hpp); spring_dt: the time over which the
+  // contact springs grow by the tangential surface velocity (dt, or 0 for refresh()).
   void evaluate_forces(double half_kick, bool detail, double spring_dt);
   // One step; fuse_next: its particle pass also opens the next step (run_steps).
   void advance(bool fuse_next);
@@ -121,7 +121,7 @@ class Simulation {
   ForceCompute forces_;
   Activity activity_;
   ForceStats last_stats_;
-  // Each thread's part of the drift's skin criterion and health (engine/drift.hpp).
+  // Each thread's part of the drift's skin criterion and health (engine/force_pass/drift.hpp).
   std::vector<Drift::ThreadResult> drift_result_;
   // The last step's particle pass took this step's opening half kick and drift (run_steps), on
   // drift_team_ threads, whose results are in drift_result_.

@@ -10,8 +10,8 @@
 #include <fstream>
 
 #include "engine/errors.hpp"
-#include "engine/huge_pages.hpp"
-#include "engine/packing.hpp"
+#include "engine/parallel/huge_pages.hpp"
+#include "engine/state/packing.hpp"
 #include "io/config.hpp"
 
 namespace densa::io {
@@ -495,7 +495,7 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
       out.state.correlation.sample_count() < 0)
     r.corrupt("clock or box out of range");
   // The run-and-tumble index floor((time - start) / tau_p + phase) is an int64
-  // (engine/activity.hpp): a clock that many persistence times from the activity's start is
+  // (engine/physics/activity.hpp): a clock that many persistence times from the activity's start is
   // not a run's (the fuzzer's 1.25e19 tumbles).
   {
     const engine::Activity activity(out.params.active, 0, out.params.shear.rate);

@@ -3,8 +3,8 @@
 // displacement and the run-and-tumble clocks: each run's index, the Poisson clock's end of the run,
 // the run's origin), the pair list with its contact history, the clock (time, step, Lees–Edwards
 // offset follows from the strain), the neighbour-build bookkeeping, the analysis accumulators and
-// the config as run. The random streams are counter-based (engine/counter_rng.hpp): their whole
-// state is the seed (in the config) and the clock.
+// the config as run. The random streams are counter-based (engine/physics/counter_rng.hpp): their
+// whole state is the seed (in the config) and the clock.
 //
 // Format version 2. A version 1 file (no unwrapping, no clocks, no active.clock or
 // active.zero_net_force keys) is read too: its run continues bitwise, its unwrapped positions
@@ -27,8 +27,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/observables/velocity_correlation.hpp"
 #include "engine/simulation.hpp"
-#include "engine/velocity_correlation.hpp"
 #include "io/summary.hpp"
 
 namespace densa::io {

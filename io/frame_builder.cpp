@@ -1,8 +1,8 @@
 #include "io/frame_builder.hpp"
 
-#include "engine/lees_edwards_box.hpp"
-#include "engine/pair_forces.hpp"
-#include "engine/pair_kernels.hpp"
+#include "engine/force_pass/pair_forces.hpp"
+#include "engine/physics/pair_kernels.hpp"
+#include "engine/state/lees_edwards_box.hpp"
 
 namespace densa::io {
 

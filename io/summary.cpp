@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "engine/errors.hpp"
-#include "engine/steady_average.hpp"
+#include "engine/observables/steady_average.hpp"
 #include "io/config.hpp"
 #include "io/csv_number.hpp"
 

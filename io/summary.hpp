@@ -1,8 +1,8 @@
 // summary.json and velocity_correlation.csv.
 //   steady.<quantity> = {mean, err, err_naive, plateau, level, blocks, independent_blocks,
 //   samples, undefined, window: [g0, g1]}: the mean of every defined thermo row in the steady
-//   window and its blocking error (engine/steady_average.hpp); window the strains of the first
-//   and last row used; null where there is no data. config (as run); version; timings;
+//   window and its blocking error (engine/observables/steady_average.hpp); window the strains of
+//   the first and last row used; null where there is no data. config (as run); version; timings;
 //   effective temperatures F_a^2 tau_p and F_a^4 tau_p (the paper's collapse variables);
 //   velocity_correlation {samples, xi, file} (null when not fitted / not written); warnings.
 #pragma once
@@ -14,10 +14,10 @@
 #include <utility>
 #include <vector>
 
-#include "engine/kernel_timers.hpp"
+#include "engine/observables/thermo.hpp"
+#include "engine/observables/velocity_correlation.hpp"
+#include "engine/parallel/kernel_timers.hpp"
 #include "engine/parameters.hpp"
-#include "engine/thermo.hpp"
-#include "engine/velocity_correlation.hpp"
 
 namespace densa::io {
 

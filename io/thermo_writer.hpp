@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "engine/thermo.hpp"
+#include "engine/observables/thermo.hpp"
 
 namespace densa::io {
 

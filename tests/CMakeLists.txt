@@ -8,7 +8,7 @@ target_compile_definitions(densa_tests PRIVATE DENSA_SOURCE_DIR="${PROJECT_SOURC
 add_dependencies(densa_tests densa)
 gtest_discover_tests(densa_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-# The force pass's software prefetches are in the object code (engine/prefetch.hpp).
+# The force pass's software prefetches are in the object code (engine/parallel/prefetch.hpp).
 find_program(DENSA_OBJDUMP objdump)
 if(DENSA_OBJDUMP AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_test(NAME PrefetchEmitted.PairLoopsParticlePassAndDrift

@@ -10,10 +10,10 @@
 #include <cstring>
 #include <string>
 
-#include "engine/activity.hpp"
 #include "engine/errors.hpp"
+#include "engine/observables/stress.hpp"
+#include "engine/physics/activity.hpp"
 #include "engine/simulation.hpp"
-#include "engine/stress.hpp"
 
 namespace densa {
 namespace {

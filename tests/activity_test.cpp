@@ -3,9 +3,9 @@
 // phase options.
 #include <gtest/gtest.h>
 
-#include "engine/activity.hpp"
-#include "engine/counter_rng.hpp"
-#include "engine/particle_store.hpp"
+#include "engine/physics/activity.hpp"
+#include "engine/physics/counter_rng.hpp"
+#include "engine/state/particle_store.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {
@@ -71,8 +71,8 @@ TEST(Activity, DirectionChangesExactlyAtTumbleTimes) {
   EXPECT_GT(differ, 20);
 }
 
-// The force loop's per-particle clock (engine/tumble_clock.hpp) gives bitwise the direction of
-// the stateless formula at every step, for both clocks, also after the store is sorted and the
+// The force loop's per-particle clock (engine/physics/tumble_clock.hpp) gives bitwise the direction
+// of the stateless formula at every step, for both clocks, also after the store is sorted and the
 // clocks move with their particles; direction_at() gives it without moving the clock, and a
 // tumble, and only a tumble, sets the run's origin.
 TEST(Activity, TumbleClocksInTheStoreGiveTheStatelessDirections) {

@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "engine/errors.hpp"
-#include "engine/mean_square_displacement.hpp"
+#include "engine/observables/mean_square_displacement.hpp"
 #include "io/pvd_collection.hpp"
 #include "io/vtu_common.hpp"
 #include "io/vtu_reader.hpp"

@@ -1,8 +1,8 @@
-// BalanceWindow (engine/balance_window.hpp): when a window closes, and what it offers the
+// BalanceWindow (engine/parallel/balance_window.hpp): when a window closes, and what it offers the
 // rebalancing.
 #include <gtest/gtest.h>
 
-#include "engine/balance_window.hpp"
+#include "engine/parallel/balance_window.hpp"
 
 namespace densa {
 namespace {

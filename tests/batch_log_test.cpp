@@ -1,4 +1,4 @@
-// The batch logarithm of the pair loop (engine/batch_log.hpp) against std::log, and the
+// The batch logarithm of the pair loop (engine/physics/batch_log.hpp) against std::log, and the
 // lubrication the pair loop applies, with its logarithms taken in batches, against the
 // one-pair kernel (docs/model.md, "Forces").
 #include <gtest/gtest.h>
@@ -7,11 +7,11 @@
 #include <random>
 #include <vector>
 
-#include "engine/activity.hpp"
-#include "engine/batch_log.hpp"
-#include "engine/force_compute.hpp"
-#include "engine/pair_kernels.hpp"
-#include "engine/pair_list.hpp"
+#include "engine/force_pass/force_compute.hpp"
+#include "engine/neighbors/pair_list.hpp"
+#include "engine/physics/activity.hpp"
+#include "engine/physics/batch_log.hpp"
+#include "engine/physics/pair_kernels.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {

@@ -1,5 +1,6 @@
-// Flyvbjerg–Petersen blocking (engine/blocking_error.hpp) against series whose variance of the
-// mean is known: independent samples, and an AR(1) process x_t = rho x_{t-1} + e_t, for which
+// Flyvbjerg–Petersen blocking (engine/observables/blocking_error.hpp) against series whose variance
+// of the mean is known: independent samples, and an AR(1) process x_t = rho x_{t-1} + e_t, for
+// which
 //   Var(mean of n) = s^2/n [1 + 2 sum_{k=1}^{n-1} (1 - k/n) rho^k],  s^2 = Var(e)/(1 - rho^2),
 // -> s^2/n (1 + rho)/(1 - rho) for n >> 1/(1 - rho).
 #include <gtest/gtest.h>
@@ -7,7 +8,7 @@
 #include <cmath>
 #include <random>
 
-#include "engine/blocking_error.hpp"
+#include "engine/observables/blocking_error.hpp"
 
 namespace densa {
 namespace {

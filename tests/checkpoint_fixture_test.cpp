@@ -11,7 +11,7 @@
 #include <filesystem>
 
 #include "engine/simulation.hpp"
-#include "engine/time_step.hpp"
+#include "engine/state/time_step.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
 

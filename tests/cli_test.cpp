@@ -82,7 +82,7 @@ TEST(Cli, ExplosionStopsWithCode3AndKeepsTheOutput) {
 
 TEST(Cli, ShortRunWritesThermoSummaryAndCheckpoint) {
   const auto dir = scratch("short");
-  // 300 particles: above the size below which loops run serially (engine/parallel.hpp).
+  // 300 particles: above the size below which loops run serially (engine/parallel/parallel.hpp).
   const auto cfg = write_config(dir,
                                 "[system]\nn = 300\nphi = 0.45\n[shear]\nstrain = 0.004\n"
                                 "[output]\nthermo_every = 0.001\ncheckpoint_every = 0.002\n");
@@ -106,7 +106,7 @@ TEST(Cli, ShortRunWritesThermoSummaryAndCheckpoint) {
   for (std::string line; std::getline(in, line);) ++rows;
   EXPECT_EQ(rows, 5);  // strain 0, 0.001, ..., 0.004
   EXPECT_NE(r.output.find("particle-steps/s"), std::string::npos);
-  // With two threads, how the pair list is split between them (engine/pair_ranges.hpp).
+  // With two threads, how the pair list is split between them (engine/parallel/pair_ranges.hpp).
   EXPECT_NE(r.output.find("Pair list split between threads: "), std::string::npos) << r.output;
   const auto summary = nlohmann::json::parse(testing_support::read_file(out / "summary.json"));
   const auto shares = summary.at("timings").at("pair_shares").get<std::vector<double>>();

@@ -6,7 +6,7 @@
 
 #include <fstream>
 
-#include "engine/thermo.hpp"
+#include "engine/observables/thermo.hpp"
 #include "tests/cli_helpers.hpp"
 #include "tests/scratch_dir.hpp"
 #include "tests/test_helpers.hpp"

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "engine/errors.hpp"
-#include "engine/pair_kernels.hpp"
+#include "engine/physics/pair_kernels.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {

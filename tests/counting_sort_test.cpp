@@ -1,5 +1,5 @@
-// engine/counting_sort.hpp against a stable sort of the same entries, with 1, 2 and 3 threads
-// (the cell list and the pair list's incidence depend on its order: the run's bits do).
+// engine/neighbors/counting_sort.hpp against a stable sort of the same entries, with 1, 2 and 3
+// threads (the cell list and the pair list's incidence depend on its order: the run's bits do).
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "engine/counting_sort.hpp"
+#include "engine/neighbors/counting_sort.hpp"
 
 namespace densa {
 namespace {

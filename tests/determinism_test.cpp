@@ -9,9 +9,9 @@
 #include <stdexcept>
 
 #include "engine/errors.hpp"
+#include "engine/observables/stress.hpp"
+#include "engine/observables/thermo.hpp"
 #include "engine/simulation.hpp"
-#include "engine/stress.hpp"
-#include "engine/thermo.hpp"
 
 namespace densa {
 namespace {
@@ -34,7 +34,7 @@ struct State {
 
 // detail: every step records the per-pair detail, so its pair forces go through per-pair
 // records; without it they are added straight into per-particle sums, except for the particles
-// that two threads share (engine/pair_ranges.hpp). Both must give the same bits.
+// that two threads share (engine/parallel/pair_ranges.hpp). Both must give the same bits.
 State run(int threads, int steps, bool detail = true, std::vector<double> shares = {}) {
   omp_set_num_threads(threads);
   engine::Simulation sim(small_active_system());
@@ -81,9 +81,9 @@ struct BatchAndSingle {
 };
 
 // A batch of steps (Simulation::run_steps) takes each step's opening half kick and drift in the
-// step before's particle pass (engine/drift_kernel.hpp): the same bits as one step at a time,
-// through neighbour rebuilds and spatial sorts inside the batch, with 1 and 2 threads, and the
-// last step's pair detail as asked.
+// step before's particle pass (engine/physics/drift_kernel.hpp): the same bits as one step at a
+// time, through neighbour rebuilds and spatial sorts inside the batch, with 1 and 2 threads, and
+// the last step's pair detail as asked.
 TEST(Determinism, ABatchOfStepsIsTheSameAsStepByStep) {
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
@@ -140,8 +140,9 @@ TEST(Determinism, ShortBatchesOfStepsAreTheSameAsStepByStep) {
   }
 }
 
-// The threads' shares of the pair list move with their measured speeds (engine/pair_ranges.hpp):
-// a run started from lopsided shares, and rebalanced as it goes, is still the same to the bit.
+// The threads' shares of the pair list move with their measured speeds
+// (engine/parallel/pair_ranges.hpp): a run started from lopsided shares, and rebalanced as it goes,
+// is still the same to the bit.
 TEST(Determinism, ThePairSplitBetweenThreadsDoesNotChangeTheRun) {
   const State one = run(1, 1000, false);
   for (const std::vector<double>& shares :

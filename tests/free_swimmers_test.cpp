@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/stress.hpp"
+#include "engine/observables/stress.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {

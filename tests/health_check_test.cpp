@@ -1,6 +1,6 @@
 // A force evaluation that goes wrong stops the step with a diagnostic that says where: a
 // non-finite force names a particle (or its pair), with or without the per-pair detail (without
-// it the pairs keep no records, engine/pair_forces.hpp).
+// it the pairs keep no records, engine/force_pass/pair_forces.hpp).
 #include <gtest/gtest.h>
 #include <omp.h>
 

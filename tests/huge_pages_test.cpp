@@ -1,6 +1,6 @@
-// engine/huge_pages.hpp: the arrays keep their contents, the advice covers exactly the whole
-// 2 MiB blocks inside the array, and (where THP is on) such an array gets huge pages.
-#include "engine/huge_pages.hpp"
+// engine/parallel/huge_pages.hpp: the arrays keep their contents, the advice covers exactly the
+// whole 2 MiB blocks inside the array, and (where THP is on) such an array gets huge pages.
+#include "engine/parallel/huge_pages.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/mman.h>

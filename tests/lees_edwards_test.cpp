@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "engine/lees_edwards_box.hpp"
+#include "engine/state/lees_edwards_box.hpp"
 
 namespace densa {
 namespace {

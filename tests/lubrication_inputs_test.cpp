@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "engine/errors.hpp"
-#include "engine/pair_kernels.hpp"
+#include "engine/physics/pair_kernels.hpp"
 #include "engine/simulation.hpp"
 #include "tests/cli_helpers.hpp"
 #include "tests/scratch_dir.hpp"

@@ -12,7 +12,7 @@
 
 #include <cmath>
 
-#include "engine/pair_kernels.hpp"
+#include "engine/physics/pair_kernels.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {

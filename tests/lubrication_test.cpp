@@ -6,7 +6,7 @@
 
 #include <random>
 
-#include "engine/pair_kernels.hpp"
+#include "engine/physics/pair_kernels.hpp"
 #include "engine/simulation.hpp"
 #include "tests/test_helpers.hpp"
 

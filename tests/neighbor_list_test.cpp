@@ -8,8 +8,8 @@
 #include <set>
 #include <tuple>
 
-#include "engine/cell_list.hpp"
-#include "engine/pair_list.hpp"
+#include "engine/neighbors/cell_list.hpp"
+#include "engine/neighbors/pair_list.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {

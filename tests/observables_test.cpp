@@ -4,8 +4,8 @@
 
 #include <random>
 
-#include "engine/suspension_temperature.hpp"
-#include "engine/velocity_correlation.hpp"
+#include "engine/observables/suspension_temperature.hpp"
+#include "engine/observables/velocity_correlation.hpp"
 
 namespace densa {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "engine/errors.hpp"
-#include "engine/packing.hpp"
-#include "engine/pair_list.hpp"
+#include "engine/neighbors/pair_list.hpp"
+#include "engine/state/packing.hpp"
 
 namespace densa {
 namespace {

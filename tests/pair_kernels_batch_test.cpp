@@ -1,6 +1,7 @@
-// The batched lubrication resistances (engine/pair_kernels_batch.hpp), two pairs at a time without
-// a branch, against their one-pair twins (engine/pair_kernels.hpp; docs/model.md, "Forces"): the
-// same bits for every pair, whatever the batch length, the size classes and wherever the gaps lie.
+// The batched lubrication resistances (engine/physics/pair_kernels_batch.hpp), two pairs at a time
+// without a branch, against their one-pair twins (engine/physics/pair_kernels.hpp; docs/model.md,
+// "Forces"): the same bits for every pair, whatever the batch length, the size classes and wherever
+// the gaps lie.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "engine/pair_kernels.hpp"
-#include "engine/pair_kernels_batch.hpp"
+#include "engine/physics/pair_kernels.hpp"
+#include "engine/physics/pair_kernels_batch.hpp"
 
 namespace densa {
 namespace {

@@ -7,8 +7,8 @@
 #include <random>
 #include <set>
 
-#include "engine/cell_list.hpp"
-#include "engine/pair_ranges.hpp"
+#include "engine/neighbors/cell_list.hpp"
+#include "engine/parallel/pair_ranges.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {

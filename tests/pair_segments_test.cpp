@@ -1,16 +1,16 @@
-// The pair list's near and far segments (engine/pair_list.hpp): each block of listing particles
-// gives its pairs in interaction range at the build first, then those in the skin; the pair pass
-// batches the first and checks the distance of the second. Which segment a pair is in must not
-// change any force: the same list as one near segment (what a checkpoint restores) gives the
-// same bits, after the particles moved so that far pairs came into range and near ones left it.
+// The pair list's near and far segments (engine/neighbors/pair_list.hpp): each block of listing
+// particles gives its pairs in interaction range at the build first, then those in the skin; the
+// pair pass batches the first and checks the distance of the second. Which segment a pair is in
+// must not change any force: the same list as one near segment (what a checkpoint restores) gives
+// the same bits, after the particles moved so that far pairs came into range and near ones left it.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <cstring>
 #include <random>
 
-#include "engine/force_compute.hpp"
-#include "engine/pair_list.hpp"
+#include "engine/force_pass/force_compute.hpp"
+#include "engine/neighbors/pair_list.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {

@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "engine/force_compute.hpp"
+#include "engine/force_pass/force_compute.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {

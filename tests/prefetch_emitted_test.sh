@@ -1,6 +1,6 @@
 #!/bin/sh
 # The force pass's software prefetches are in the object code, and its per-pair code is inlined. GCC treats __builtin_prefetch as
-# free of side effects and may delete a call to a helper made only of them (engine/prefetch.hpp):
+# free of side effects and may delete a call to a helper made only of them (engine/parallel/prefetch.hpp):
 # the batched pair loop then has no prefetch, which no timing shows as a failure.
 # usage: prefetch_emitted_test.sh OBJDUMP FILE   (FILE: the engine library or the densa binary)
 set -eu
@@ -39,7 +39,7 @@ expect 'ForceCompute::pair_pass<false, false>(' 6 'contact-only loop'
 # a team the velocity, spin and both sum lines for writing (prefetch_shared_lines), and its own
 # fields 8 particles ahead (prefetch_particle_lines; 8 without those)
 expect 'ForceCompute::particle_pass(' 12 'pair records, shared lines and own fields'
-# the drift's positions for writing (engine/drift.cpp)
+# the drift's positions for writing (engine/force_pass/drift.cpp)
 expect 'Drift::run(' 1 'drift'
 # The pair pass's per-pair lambdas are inlined into it: an out-of-line one is a function of its
 # own in the listing (GCC had made `interact` one, called for every pair in range: 0.10-0.13 of

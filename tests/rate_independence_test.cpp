@@ -9,10 +9,10 @@
 #include <iostream>
 #include <vector>
 
+#include "engine/observables/steady_average.hpp"
+#include "engine/observables/thermo.hpp"
 #include "engine/simulation.hpp"
-#include "engine/steady_average.hpp"
-#include "engine/thermo.hpp"
-#include "engine/time_step.hpp"
+#include "engine/state/time_step.hpp"
 
 namespace densa {
 namespace {

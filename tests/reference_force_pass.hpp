@@ -13,9 +13,9 @@
 #include <utility>
 #include <vector>
 
-#include "engine/activity.hpp"
 #include "engine/parameters.hpp"
-#include "engine/particle_store.hpp"
+#include "engine/physics/activity.hpp"
+#include "engine/state/particle_store.hpp"
 #include "engine/vec3.hpp"
 
 namespace densa::testing_support {

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <iostream>
 
-#include "engine/force_compute.hpp"
+#include "engine/force_pass/force_compute.hpp"
 #include "engine/simulation.hpp"
 #include "tests/reference_force_pass.hpp"
 

@@ -6,7 +6,7 @@
 #include <map>
 #include <utility>
 
-#include "engine/pair_forces.hpp"
+#include "engine/force_pass/pair_forces.hpp"
 #include "engine/simulation.hpp"
 
 namespace densa {

@@ -1,12 +1,12 @@
-// The engine's one radius, mass and moment of inertia per size class (engine/size_classes.hpp):
-// taken from the store, and a store that gives a class two of any of them is refused, naming
-// the class and the quantity.
+// The engine's one radius, mass and moment of inertia per size class
+// (engine/state/size_classes.hpp): taken from the store, and a store that gives a class two of any
+// of them is refused, naming the class and the quantity.
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "engine/errors.hpp"
-#include "engine/size_classes.hpp"
+#include "engine/state/size_classes.hpp"
 #include "test_helpers.hpp"
 
 namespace densa {

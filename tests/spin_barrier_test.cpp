@@ -1,7 +1,7 @@
-// SpinBarrier (engine/spin_barrier.hpp), the step's barrier between the drift, the pair pass and
-// the particle pass: no thread leaves before all arrived, and what each wrote before is what the
-// others read after, round after round, spinning or asleep; a team of one passes and leaves it
-// at rest; a copy starts at rest.
+// SpinBarrier (engine/parallel/spin_barrier.hpp), the step's barrier between the drift, the pair
+// pass and the particle pass: no thread leaves before all arrived, and what each wrote before is
+// what the others read after, round after round, spinning or asleep; a team of one passes and
+// leaves it at rest; a copy starts at rest.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-#include "engine/spin_barrier.hpp"
+#include "engine/parallel/spin_barrier.hpp"
 
 namespace densa {
 namespace {

@@ -1,11 +1,11 @@
-// The steady-state mean of one thermo column (engine/steady_average.hpp): every defined sample
-// of the window counts, undefined ones (NaN) are left out and counted, no sample is no mean.
+// The steady-state mean of one thermo column (engine/observables/steady_average.hpp): every defined
+// sample of the window counts, undefined ones (NaN) are left out and counted, no sample is no mean.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "engine/steady_average.hpp"
+#include "engine/observables/steady_average.hpp"
 
 namespace densa {
 namespace {

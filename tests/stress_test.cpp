@@ -2,8 +2,8 @@
 // computations.
 #include <gtest/gtest.h>
 
-#include "engine/stress.hpp"
-#include "engine/thermo.hpp"
+#include "engine/observables/stress.hpp"
+#include "engine/observables/thermo.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "engine/stress.hpp"
+#include "engine/observables/stress.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {

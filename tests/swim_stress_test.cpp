@@ -1,13 +1,13 @@
-// The swim stress sigma^a = -(1/V) sum dr_i (x) F^a_i (engine/stress.hpp; docs/model.md, "Stress
-// and observables"), dr_i the unwrapped displacement of active particle i since its run began:
-// its index order, that it does not jump when a particle crosses a boundary, and that it does
-// not depend on where the origin of the box is. (Its free-particle value:
+// The swim stress sigma^a = -(1/V) sum dr_i (x) F^a_i (engine/observables/stress.hpp;
+// docs/model.md, "Stress and observables"), dr_i the unwrapped displacement of active particle i
+// since its run began: its index order, that it does not jump when a particle crosses a boundary,
+// and that it does not depend on where the origin of the box is. (Its free-particle value:
 // tests/free_swimmers_test.cpp.)
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "engine/stress.hpp"
+#include "engine/observables/stress.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {

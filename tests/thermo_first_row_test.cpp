@@ -6,7 +6,7 @@
 // one step of affine sliding, a part proportional to the rate.)
 #include <gtest/gtest.h>
 
-#include "engine/thermo.hpp"
+#include "engine/observables/thermo.hpp"
 
 namespace densa {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "engine/suspension_temperature.hpp"
-#include "engine/thermo.hpp"
+#include "engine/observables/suspension_temperature.hpp"
+#include "engine/observables/thermo.hpp"
 #include "tests/test_helpers.hpp"
 
 namespace densa {

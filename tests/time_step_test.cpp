@@ -1,9 +1,10 @@
-// The default time step and its stability limit (docs/model.md, "Dynamics"; engine/time_step.hpp).
+// The default time step and its stability limit (docs/model.md, "Dynamics";
+// engine/state/time_step.hpp).
 #include <gtest/gtest.h>
 
 #include "engine/errors.hpp"
 #include "engine/simulation.hpp"
-#include "engine/time_step.hpp"
+#include "engine/state/time_step.hpp"
 
 namespace densa {
 namespace {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "engine/particle_store.hpp"
-#include "engine/stress.hpp"
+#include "engine/observables/stress.hpp"
+#include "engine/state/particle_store.hpp"
 #include "io/checkpoint.hpp"
 #include "tests/scratch_dir.hpp"
 #include "tests/test_helpers.hpp"

@@ -1,5 +1,5 @@
 // Plain snapshots of the system handed to writers and the renderer (no engine types).
-// Everything a .vtu particle, contact or box file holds; built by engine/snapshot.cpp.
+// Everything a .vtu particle, contact or box file holds; built by io/frame_builder.cpp.
 #pragma once
 
 #include <array>

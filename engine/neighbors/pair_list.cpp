@@ -45,10 +45,139 @@ std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
   return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
 }
+
+// The pairs that particle i lists (lists_pair) within the list distance, found in the cells
+// around it, for PairList::build's search. Each pair carries kNear when within interaction range
+// now (the list distance without the skin). The candidates are tested without a branch:
+// "listed" and "in range" are branches no predictor learns (docs/performance.md, "The neighbour
+// list").
+constexpr std::uint32_t kNear = 0x80000000u;
+
+struct PartnerSearch {
+  const ParticleStore& p;
+  const LeesEdwardsBox& box;
+  const PairCutoff& cutoff;
+  const CellList& cells;
+  std::size_t n;
+
+  // i's partners appended to `out` in the order of the candidates (the 27 cells around i);
+  // returns how many are near. `candidates` is scratch.
+  std::uint32_t operator()(std::size_t i, std::vector<std::uint32_t>& candidates,
+                           std::vector<std::uint32_t>& out) const {
+    if (!cells.brute_force() && cells.all_in_box()) return in_runs(i, out);
+    return by_minimum_image(i, candidates, out);
+  }
+
+ private:
+  // A cell whose particles (indices lowest .. highest) all lie behind i, cyclically, holds no
+  // pair that i lists (lists_pair): with the store in cell order, about half the 27 cells.
+  // Skipping them leaves the list the same
+  // (NeighborList.SkippingCellsBehindTheParticleLosesNoPairInACellSortedStore).
+  auto may_list(std::size_t i) const {
+    return [i, n = n](std::uint32_t lowest, std::uint32_t highest) {
+      const std::size_t ahead = cyclic_ahead(i, lowest, n);
+      return !(2 * ahead > n && ahead + (highest - lowest) <= n);
+    };
+  }
+
+  // Candidate j of i (radius ai) at squared distance d2, listed by i if `by_index` (lists_pair)
+  // and within the list distance; flagged near within the interaction range. Kept by advancing
+  // the count.
+  __attribute__((always_inline)) void take(std::uint32_t* kept, std::size_t& count,
+                                           std::uint32_t& near, double ai, std::uint32_t j,
+                                           double d2, bool by_index) const {
+    const double rc = cutoff.list_distance(ai, p.radius[j]);
+    const double reach = rc - cutoff.skin;
+    const bool listed = by_index & (d2 < rc * rc), is_near = d2 < reach * reach;
+    kept[count] = j | (static_cast<std::uint32_t>(is_near) << 31);
+    count += static_cast<std::size_t>(listed);
+    near += static_cast<std::uint32_t>(listed & is_near);
+  }
+
+  // The cells as runs of contiguous cells, each with its particles' image (CellList::
+  // candidate_runs: the same images and bits as the minimum image, 9 runs instead of 27 cells,
+  // 18 where z wraps); the runs wholly behind i skipped.
+  std::uint32_t in_runs(std::size_t i, std::vector<std::uint32_t>& out) const {
+    const Vec3 ri = p.position[i];
+    const double ai = p.radius[i];
+    const std::size_t at = out.size();
+    std::size_t count = 0;
+    std::uint32_t near = 0;
+    CellList::CandidateRun runs[CellList::kMaxRuns];
+    std::size_t bound = 0;
+    const std::size_t nruns = cells.candidate_runs(ri, box, may_list(i), runs, bound);
+    out.resize(at + bound);
+    std::uint32_t* kept = out.data() + at;
+    const std::uint32_t* sorted = cells.sorted().data();
+    // A run wholly ahead of i, cyclically by less than half the store, is listed by i whole
+    // (lists_pair): its candidates skip the test.
+    auto wholly_listed = [&](std::uint32_t lowest, std::uint32_t highest) {
+      const std::size_t ahead = cyclic_ahead(i, lowest, n);
+      return ahead != 0 && 2 * (ahead + (highest - lowest)) < n;
+    };
+    auto scan_run = [&](const CellList::CandidateRun& run, auto whole) {
+      for (std::uint32_t q = run.from; q < run.to; ++q) {
+        const std::uint32_t j = sorted[q];
+        Vec3 d = ri - p.position[j];
+        d.y -= run.y_shift;
+        d.x -= run.x_offset;
+        d.x -= run.x_shift;
+        d.z -= run.z_shift;
+        take(kept, count, near, ai, j, norm2(d), decltype(whole)::value || lists_pair(i, j, n));
+      }
+    };
+    for (std::size_t r = 0; r < nruns; ++r) {
+      if (wholly_listed(runs[r].lowest, runs[r].highest)) {
+        scan_run(runs[r], std::true_type{});
+      } else {
+        scan_run(runs[r], std::false_type{});
+      }
+    }
+    out.resize(at + count);
+    return near;
+  }
+
+  // A small box (brute force) or positions outside it: every candidate's minimum image, the
+  // candidates gathered first.
+  std::uint32_t by_minimum_image(std::size_t i, std::vector<std::uint32_t>& candidates,
+                                 std::vector<std::uint32_t>& out) const {
+    const Vec3 ri = p.position[i];
+    const double ai = p.radius[i];
+    const std::size_t at = out.size();
+    std::size_t count = 0;
+    std::uint32_t near = 0;
+    candidates.clear();
+    cells.for_each_candidate(ri, box, may_list(i),
+                             [&](std::uint32_t j) { candidates.push_back(j); });
+    const std::size_t m = candidates.size();
+    out.resize(at + m);
+    std::uint32_t* kept = out.data() + at;
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::uint32_t j = candidates[q];
+      take(kept, count, near, ai, j, norm2(box.minimum_image(ri, p.position[j]).r),
+           lists_pair(i, j, n));
+    }
+    out.resize(at + count);
+    return near;
+  }
+};
 }  // namespace
 
+// In four steps: the old list's springs, the search, the pairs put in place, their springs.
 void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const PairCutoff& cutoff,
                      double max_radius) {
+  collect_springs();
+  const std::size_t n = p.size();
+  cells_.build(p.position, box, cutoff.list_distance(max_radius, max_radius));
+  const std::size_t chunks = search(p, box, cutoff);
+  place_pairs(n, chunks);
+  carry_springs(n);
+  build_incidence(n);
+  if (scratch_.bytes() > kKeptScratchBytes) scratch_ = BuildScratch{};
+  ++builds_;
+}
+
+void PairList::collect_springs() {
   // Carry the history of every pair with a nonzero spring, keyed by the two particles' places in
   // the store (remap() keeps the list in the store's current order, so the places of the old
   // pairs are the places the search finds). The new list asks for its keys block by block, in
@@ -87,99 +216,19 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     std::merge(carried.begin(), carried.end(), share.begin(), share.end(), merged.begin(), by_key);
     carried.swap(merged);
   }
+}
 
-  const std::size_t n = p.size();
-  const double search = cutoff.list_distance(max_radius, max_radius);
-  cells_.build(p.position, box, search);
-
-  // The pairs that i lists, appended to `out` in the order of the candidates (the 27 cells
-  // around i); each carries kNear when within interaction range now (the list distance without
-  // the skin). Returns how many are near. The candidates are tested without a branch: "listed"
-  // and "in range" are branches no predictor learns (docs/performance.md, "The neighbour list").
-  constexpr std::uint32_t kNear = 0x80000000u;
-  auto visit = [&](std::size_t i, std::vector<std::uint32_t>& candidates,
-                   std::vector<std::uint32_t>& out) {
-    const Vec3 ri = p.position[i];
-    const double ai = p.radius[i];
-    // A cell whose particles (indices lowest .. highest) all lie behind i, cyclically, holds no
-    // pair that i lists (lists_pair): with the store in cell order, about half the 27 cells.
-    // Skipping them leaves the list the same
-    // (NeighborList.SkippingCellsBehindTheParticleLosesNoPairInACellSortedStore).
-    auto may_list = [&](std::uint32_t lowest, std::uint32_t highest) {
-      const std::size_t ahead = cyclic_ahead(i, lowest, n);
-      return !(2 * ahead > n && ahead + (highest - lowest) <= n);
-    };
-    const std::size_t at = out.size();
-    std::size_t count = 0;
-    std::uint32_t near = 0;
-    // Candidate j at squared distance d2, listed by i if `by_index` (lists_pair) and within the
-    // list distance; flagged near within the interaction range. Kept by advancing the count.
-    auto take = [&](std::uint32_t* kept, std::uint32_t j, double d2, bool by_index) {
-      const double rc = cutoff.list_distance(ai, p.radius[j]);
-      const double reach = rc - cutoff.skin;
-      const bool listed = by_index & (d2 < rc * rc), is_near = d2 < reach * reach;
-      kept[count] = j | (static_cast<std::uint32_t>(is_near) << 31);
-      count += static_cast<std::size_t>(listed);
-      near += static_cast<std::uint32_t>(listed & is_near);
-    };
-    if (!cells_.brute_force() && cells_.all_in_box()) {
-      // The cells as runs of contiguous cells, each with its particles' image (CellList::
-      // candidate_runs: the same images and bits as the minimum image, 9 runs instead of 27
-      // cells, 18 where z wraps); the runs wholly behind i skipped.
-      CellList::CandidateRun runs[CellList::kMaxRuns];
-      std::size_t bound = 0;
-      const std::size_t nruns = cells_.candidate_runs(ri, box, may_list, runs, bound);
-      out.resize(at + bound);
-      std::uint32_t* kept = out.data() + at;
-      const std::uint32_t* sorted = cells_.sorted().data();
-      // A run wholly ahead of i, cyclically by less than half the store, is listed by i whole
-      // (lists_pair): its candidates skip the test.
-      auto wholly_listed = [&](std::uint32_t lowest, std::uint32_t highest) {
-        const std::size_t ahead = cyclic_ahead(i, lowest, n);
-        return ahead != 0 && 2 * (ahead + (highest - lowest)) < n;
-      };
-      auto scan_run = [&](const CellList::CandidateRun& run, auto whole) {
-        for (std::uint32_t q = run.from; q < run.to; ++q) {
-          const std::uint32_t j = sorted[q];
-          Vec3 d = ri - p.position[j];
-          d.y -= run.y_shift;
-          d.x -= run.x_offset;
-          d.x -= run.x_shift;
-          d.z -= run.z_shift;
-          take(kept, j, norm2(d), decltype(whole)::value || lists_pair(i, j, n));
-        }
-      };
-      for (std::size_t r = 0; r < nruns; ++r) {
-        if (wholly_listed(runs[r].lowest, runs[r].highest)) {
-          scan_run(runs[r], std::true_type{});
-        } else {
-          scan_run(runs[r], std::false_type{});
-        }
-      }
-      out.resize(at + count);
-      return near;
-    }
-    // A small box (brute force) or positions outside it: every candidate's minimum image, the
-    // candidates gathered first.
-    candidates.clear();
-    cells_.for_each_candidate(ri, box, may_list, [&](std::uint32_t j) { candidates.push_back(j); });
-    const std::size_t m = candidates.size();
-    out.resize(at + m);
-    std::uint32_t* kept = out.data() + at;
-    for (std::size_t q = 0; q < m; ++q) {
-      const std::uint32_t j = candidates[q];
-      take(kept, j, norm2(box.minimum_image(ri, p.position[j]).r), lists_pair(i, j, n));
-    }
-    out.resize(at + count);
-    return near;
-  };
-
+std::size_t PairList::search(const ParticleStore& p, const LeesEdwardsBox& box,
+                             const PairCutoff& cutoff) {
   // One search: each thread keeps the partners of a contiguous chunk of particles (the flag bit
   // marks the near ones) and counts them per particle; once the places are known (block by
   // block, the block's near pairs in particle order, then its far ones), the chunks are copied
-  // there. The list is the same whatever the chunks. (Searching the cells twice, once to count
-  // and once to fill, took 40-60 % longer.)
+  // there (place_pairs). The list is the same whatever the chunks. (Searching the cells twice,
+  // once to count and once to fill, took 40-60 % longer.)
   // (every particle's counts are written by the search)
+  const std::size_t n = p.size();
+  const PartnerSearch visit{p, box, cutoff, cells_, n};
+  const auto max_threads = static_cast<std::size_t>(omp_get_max_threads());
   resize_on_huge_pages(count_, n);
   resize_on_huge_pages(far_count_, n);
   auto& found = scratch_.found;
@@ -210,7 +259,11 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     }
   }
   if (failure) std::rethrow_exception(failure);
+  return chunks;
+}
 
+void PairList::place_pairs(std::size_t n, std::size_t chunks) {
+  const auto& found = scratch_.found;
   const std::size_t blocks = (n + kBlockParticles - 1) / kBlockParticles;
   segment_start_.assign(2 * blocks + 1, 0);
   std::size_t at = 0;
@@ -247,13 +300,17 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
       }
     }
   }
+}
 
+void PairList::carry_springs(std::size_t n) {
   // Every new pair's spring: the carried one, or zero. The carried springs of the pairs whose
   // lower place is a are carried[carried_from[a] .. carried_from[a + 1]) (the keys are sorted,
   // lower place first): a pair looks through those few instead of searching them all (a binary
   // search per pair takes a tenth of a build: perf record of densa_microbench
   // --benchmark_filter=BM_PairListBuild).
+  const std::vector<BuildScratch::Carried>& carried = scratch_.carried;
   std::vector<std::uint32_t>& carried_from = scratch_.carried_from;
+  const std::size_t npairs = i_.size();
   if (!carried.empty()) {
     carried_from.resize(n + 1);
     const std::size_t nc = carried.size();
@@ -278,9 +335,6 @@ void PairList::build(const ParticleStore& p, const LeesEdwardsBox& box, const Pa
     }
     history_[k] = xi;
   }
-  build_incidence(n);
-  if (scratch_.bytes() > kKeptScratchBytes) scratch_ = BuildScratch{};
-  ++builds_;
 }
 
 std::size_t PairList::BuildScratch::bytes() const {

@@ -75,6 +75,14 @@ class PairList {
   void remap(const std::vector<std::uint32_t>& order);
 
  private:
+  // build()'s steps: the old list's nonzero springs sorted by pair (scratch_.carried); each
+  // particle's partners found in the cells, per thread (scratch_.found, count_, far_count_;
+  // returns the number of chunks); the pairs put in place, block by block, near before far
+  // (i_, j_, segment_start_); each new pair's carried spring or zero (history_).
+  void collect_springs();
+  std::size_t search(const ParticleStore& p, const LeesEdwardsBox& box, const PairCutoff& cutoff);
+  void place_pairs(std::size_t n_particles, std::size_t chunks);
+  void carry_springs(std::size_t n_particles);
   void build_incidence(std::size_t n_particles);
 
   CellList cells_;

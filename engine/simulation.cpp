@@ -18,15 +18,20 @@
 
 namespace densa::engine {
 
-void Simulation::validate(const Parameters& p) {
-  auto positive = [](double v, const char* key) {
-    if (!(v > 0.0) || !std::isfinite(v))
-      throw InputError(fmt::format("{} must be positive (got {})", key, v));
-  };
-  auto non_negative = [](double v, const char* key) {
-    if (!(v >= 0.0) || !std::isfinite(v))
-      throw InputError(fmt::format("{} must be >= 0 (got {})", key, v));
-  };
+namespace {
+
+// The checks of Simulation::validate, each an InputError naming the key (exit 2).
+void positive(double v, const char* key) {
+  if (!(v > 0.0) || !std::isfinite(v))
+    throw InputError(fmt::format("{} must be positive (got {})", key, v));
+}
+void non_negative(double v, const char* key) {
+  if (!(v >= 0.0) || !std::isfinite(v))
+    throw InputError(fmt::format("{} must be >= 0 (got {})", key, v));
+}
+
+// The system: size, packing fraction, radii, density and fractions.
+void validate_system(const Parameters& p) {
   if (p.system.n <= 0)
     throw InputError(fmt::format("system.n must be positive (got {})", p.system.n));
   if (p.system.n > 100'000'000) throw InputError("system.n is larger than 1e8");
@@ -43,6 +48,10 @@ void Simulation::validate(const Parameters& p) {
   positive(p.system.density, "system.density");
   if (!(p.system.fraction_small >= 0.0 && p.system.fraction_small <= 1.0))
     throw InputError("system.fractions must be in [0, 1]");
+}
+
+// The forces: the fluid, the contact and the lubrication.
+void validate_forces(const Parameters& p) {
   positive(p.fluid.viscosity, "fluid.viscosity");
   positive(p.contact.kn, "contact.kn");
   non_negative(p.contact.kt, "contact.kt");
@@ -61,6 +70,10 @@ void Simulation::validate(const Parameters& p) {
         fmt::format("lubrication.h_min must be smaller than lubrication.h_cut (got "
                     "{} and {})",
                     p.lubrication.h_min, p.lubrication.h_cut));
+}
+
+// The shear, the activity and the run's own keys.
+void validate_motion(const Parameters& p) {
   non_negative(p.shear.rate, "shear.rate");
   non_negative(p.shear.strain, "shear.strain");
   if (!(p.active.fraction >= 0.0 && p.active.fraction <= 1.0))
@@ -84,6 +97,11 @@ void Simulation::validate(const Parameters& p) {
   if (p.run.threads < 0) throw InputError("run.threads must be >= 0");
   if (p.run.sort_every < 0) throw InputError("run.sort_every must be >= 0");
   prefetch_mode_from(p.run.prefetch);  // InputError for anything but auto, on, off
+}
+
+// What the keys give together: the time step within its stability limit, a box larger than
+// twice the interaction range, a step that moves no sphere by half a radius, a run that ends.
+void validate_run(const Parameters& p) {
   if (p.run.dt > 0.0 && !p.run.force) {
     const double limit = stable_time_step_limit(p);
     if (p.run.dt > limit)
@@ -118,9 +136,9 @@ void Simulation::validate(const Parameters& p) {
   if (!(steps <= 1e12))
     throw InputError(
         fmt::format("shear.strain = {} takes {:.3g} steps (at most 1e12)", p.shear.strain, steps));
-  // The run-and-tumble index floor((t - t_on) / tau_p + phase) is an int64 (engine/
-  // activity.hpp): the run, from t = 0 to its end, may not lie 2^52 persistence times from the
-  // activity's start (io/checkpoint.cpp checks a restored clock the same way).
+  // The run-and-tumble index floor((t - t_on) / tau_p + phase) is an int64
+  // (engine/physics/activity.hpp): the run, from t = 0 to its end, may not lie 2^52 persistence
+  // times from the activity's start (io/checkpoint.cpp checks a restored clock the same way).
   if (p.active.fraction > 0.0) {
     const Activity activity(p.active, 0, p.shear.rate);
     const double end = steps * dt;
@@ -132,6 +150,15 @@ void Simulation::validate(const Parameters& p) {
           std::max(std::abs(activity.runs_since_start(0.0)),
                    std::abs(activity.runs_since_start(end)))));
   }
+}
+
+}  // namespace
+
+void Simulation::validate(const Parameters& p) {
+  validate_system(p);
+  validate_forces(p);
+  validate_motion(p);
+  validate_run(p);
 }
 
 Simulation::Simulation(const Parameters& p) : params_(p) {

@@ -12,7 +12,8 @@ from .panels import PANELS, select, sweep_file
 from .sweepfile import read_sweep
 from .table import read_table
 
-# One 1-thread N = 1000 run beside another on two cores (docs/performance.md).
+# One 1-thread N = 1000 run beside another on two cores (docs/sweeps.md, "How many processes,
+# how many threads").
 PARTICLE_STEPS_PER_SECOND = 6.0e6
 
 

@@ -131,7 +131,10 @@ def fit_a(table):
         flowing = rows[_unjammed(table, rows)]["system.phi"].tolist()
         lo, hi = jamming_bracket(flowing, jammed + stop)
         results[label]["phi_J_bracket"] = [lo, hi]
-        text += f"; bracket from the grid: {lo:g} < phi_J <= {hi:g}"
+        if math.isfinite(hi):
+            text += f"; bracket from the grid: {lo:g} < phi_J <= {hi:g}"
+        elif math.isfinite(lo):
+            text += f"; bracket from the grid: phi_J > {lo:g} (no state of the grid jams)"
         beyond = [name for name, f in (("beta free", free), ("beta = 2", fixed))
                   if f.ok and math.isfinite(hi) and f.phi_j.value > hi]
         if beyond:

@@ -25,6 +25,22 @@ struct Batch {
   bool lub_on[kBatch] = {};
 };
 
+// Pair q of the batch against the one-pair geometry: out of reach, no lubrication and zero
+// resistances (returns false); in reach, d and 1/d of the pair's own d² (returns true).
+bool expect_reach_and_distance(const Batch& b, std::size_t q, double d2,
+                               const engine::PairConstants& c) {
+  if (!(d2 < c.reach2)) {
+    EXPECT_FALSE(b.lub_on[q]);
+    EXPECT_EQ(b.xa[q], 0.0);
+    EXPECT_EQ(b.ya[q], 0.0);
+    return false;
+  }
+  const double dist = std::sqrt(d2);
+  EXPECT_EQ(b.d[q], dist);
+  EXPECT_EQ(b.inv_d[q], 1.0 / dist);
+  return true;
+}
+
 TEST(PairKernelsBatch, RegimesAreTheOnePairKernelsBitForBitForEveryBatchLength) {
   const engine::LubricationModel m{0.1, 0.5, 1e-3};
   engine::PairConstants table[4];
@@ -90,16 +106,11 @@ TEST(PairKernelsBatch, RegimesAreTheOnePairKernelsBitForBitForEveryBatchLength) 
         SCOPED_TRACE(::testing::Message()
                      << "pair " << q << " of " << m_pairs << ", d2 " << d2_in[q]);
         EXPECT_EQ(b.d2[q], d2_in[q]);
-        if (!(d2_in[q] < c.reach2)) {
+        if (!expect_reach_and_distance(b, q, d2_in[q], c)) {
           ++seen[0];
-          EXPECT_FALSE(b.lub_on[q]);
-          EXPECT_EQ(b.xa[q], 0.0);
-          EXPECT_EQ(b.ya[q], 0.0);
           continue;
         }
         const double dist = std::sqrt(d2_in[q]);
-        EXPECT_EQ(b.d[q], dist);
-        EXPECT_EQ(b.inv_d[q], 1.0 / dist);
         double xa = 0.0, ya = 0.0, arg = 0.0;
         const engine::LubricationRegime regime =
             engine::lubrication_regime(c, dist - c.radius_sum, xa, ya, arg);
@@ -182,16 +193,11 @@ TEST(PairKernelsBatch, ResistancesAreTheOnePairKernelsBitForBitOverEveryGap) {
           const engine::PairConstants& c = table[b.cls[q]];
           SCOPED_TRACE(::testing::Message() << "pair " << q << " of " << m_pairs << ", class "
                                             << b.cls[q] << ", d2 " << d2_in[q]);
-          if (!(d2_in[q] < c.reach2)) {
+          if (!expect_reach_and_distance(b, q, d2_in[q], c)) {
             ++out_of_range;
-            EXPECT_FALSE(b.lub_on[q]);
-            EXPECT_EQ(b.xa[q], 0.0);
-            EXPECT_EQ(b.ya[q], 0.0);
             continue;
           }
           const double dist = std::sqrt(d2_in[q]);
-          EXPECT_EQ(b.d[q], dist);
-          EXPECT_EQ(b.inv_d[q], 1.0 / dist);
           const double h = dist - c.radius_sum;
           double xa = 0.0, ya = 0.0, xa_r = 0.0, ya_r = 0.0, arg = 0.0;
           const bool on = engine::lubrication_resistances(c, h, xa, ya);

@@ -494,6 +494,10 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& file) {
   if (!std::isfinite(time) || !(build_time >= 0.0 && build_time <= time) ||
       out.state.correlation.sample_count() < 0)
     r.corrupt("clock or box out of range");
+  // The engine's clock is t = step dt (Simulation::advance): a restored time that is not would
+  // jump at the next step, past the run-and-tumble clocks checked at `time` below (the fuzzer's
+  // Poisson clock that then added up 2^52 runs in one step).
+  if (time != static_cast<double>(step) * dt) r.corrupt("time is not step count x time step");
   // The run-and-tumble index floor((time - start) / tau_p + phase) is an int64
   // (engine/physics/activity.hpp): a clock that many persistence times from the activity's start is
   // not a run's (the fuzzer's 1.25e19 tumbles).

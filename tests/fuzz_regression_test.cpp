@@ -276,5 +276,44 @@ TEST_F(CheckpointFuzzRegression, CountersTheRunWouldOverflowAreRefused) {
   }
 }
 
+// checkpoint timeout (a CI fuzz run): a Poisson run-and-tumble clock checked at the file's time,
+// with a step count whose next step, t = (step + 1) dt, lies far later. The first step added up
+// every run in between, one logarithm each (up to 2^52 of them): more than the fuzzer's 10 s.
+// The loader refuses a time that is not step x dt.
+TEST_F(CheckpointFuzzRegression, ATimeThatIsNotTheStepCountTimesTheTimeStepIsRefused) {
+  engine::Parameters p;
+  p.system.n = 30;
+  p.system.phi = 0.4;
+  p.active.fraction = 0.3;
+  p.active.force = 1.0;
+  p.active.clock = "poisson";
+  engine::Simulation sim(p);
+  sim.run_steps(20);
+  io::RunState state;
+  state.correlation = engine::VelocityCorrelation(0.5 * sim.box().length(), 8);
+  io::write_checkpoint(dir_ / "poisson.bin", sim, state);
+  const std::string good = slurp(dir_ / "poisson.bin");
+  EXPECT_NO_THROW(io::read_checkpoint(dir_ / "poisson.bin").sim->step());
+
+  std::uint64_t len = 0;
+  std::memcpy(&len, good.data() + kHeader, 8);
+  const std::size_t time_at = kHeader + 8 + len, step_at = time_at + 8;
+  std::int64_t step = 0;
+  double time = 0.0;
+  std::memcpy(&step, good.data() + step_at, 8);
+  std::memcpy(&time, good.data() + time_at, 8);
+  ASSERT_EQ(step, 20);  // the offsets are right
+  ASSERT_EQ(time, 20 * sim.dt());
+  for (std::int64_t bad : {std::int64_t{21}, std::int64_t{19}, std::int64_t{1} << 40}) {
+    std::string file = good;
+    std::memcpy(file.data() + step_at, &bad, 8);
+    expect_refused(file, "time is not step count x time step");
+  }
+  std::string file = good;
+  const double later = std::nextafter(time, 1.0);
+  std::memcpy(file.data() + time_at, &later, 8);
+  expect_refused(file, "time is not step count x time step");
+}
+
 }  // namespace
 }  // namespace densa

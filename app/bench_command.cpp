@@ -127,8 +127,8 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
   sim.run_steps(warmup);
   sim.reset_load_balance();
   const engine::KernelTimers before = sim.timers();
-  const engine::TeamWaits waits_before = sim.forces().team_waits();
-  const std::vector<engine::ThreadPhases> phases_before = sim.forces().thread_phases();
+  const engine::TeamWaits waits_before = sim.forces().timing().team_waits();
+  const std::vector<engine::ThreadPhases> phases_before = sim.forces().timing().thread_phases();
   const auto builds_before = sim.neighbor_builds();
   const double strain0 = sim.strain();
   const double t0 = omp_get_wtime();
@@ -140,35 +140,36 @@ nlohmann::json bench_one(const std::string& name, engine::Simulation& sim, int t
   std::size_t interacting = 0;
   for (auto s : sim.forces().pair_forces().state) interacting += s != engine::kPairApart;
   const double pair_s = now.pair - before.pair;
-  const engine::TeamWaits waits = sim.forces().team_waits().since(waits_before);
-  nlohmann::json j = {{"case", name},
-                      {"n", p.system.n},
-                      {"phi", p.system.phi},
-                      {"threads", threads},
-                      {"prefetch", p.run.prefetch},
-                      {"steps", timed},
-                      {"seconds", seconds},
-                      {"steps_per_second", steps / seconds},
-                      {"particle_steps_per_second", steps * n / seconds},
-                      {"cpu_seconds_per_strain",
-                       sim.strain() > strain0 ? seconds * threads / (sim.strain() - strain0) : 0.0},
-                      {"pairs_in_list", sim.pairs().size()},
-                      {"pairs_interacting", interacting},
-                      {"pair_evaluations_per_second",
-                       pair_s > 0 ? static_cast<double>(sim.pairs().size()) * steps / pair_s : 0.0},
-                      {"neighbor_builds", sim.neighbor_builds() - builds_before},
-                      {"load_imbalance", sim.forces().pair_load_imbalance()},
-                      {"pair_shares", sim.forces().pair_shares()},
-                      {"team_wait_share", waits.share()},
-                      {"team_waits", io::team_waits_json(waits)},
-                      {"thread_phases", io::thread_phases_json(sim.forces().thread_phases(),
-                                                               phases_before, threads)},
-                      {"peak_rss_mib", peak_rss_mib()},
-                      {"kernels",
-                       {{"neighbor", now.neighbor - before.neighbor},
-                        {"pair", pair_s},
-                        {"reduce", now.reduce - before.reduce},
-                        {"integrate", now.integrate - before.integrate}}}};
+  const engine::TeamWaits waits = sim.forces().timing().team_waits().since(waits_before);
+  nlohmann::json j = {
+      {"case", name},
+      {"n", p.system.n},
+      {"phi", p.system.phi},
+      {"threads", threads},
+      {"prefetch", p.run.prefetch},
+      {"steps", timed},
+      {"seconds", seconds},
+      {"steps_per_second", steps / seconds},
+      {"particle_steps_per_second", steps * n / seconds},
+      {"cpu_seconds_per_strain",
+       sim.strain() > strain0 ? seconds * threads / (sim.strain() - strain0) : 0.0},
+      {"pairs_in_list", sim.pairs().size()},
+      {"pairs_interacting", interacting},
+      {"pair_evaluations_per_second",
+       pair_s > 0 ? static_cast<double>(sim.pairs().size()) * steps / pair_s : 0.0},
+      {"neighbor_builds", sim.neighbor_builds() - builds_before},
+      {"load_imbalance", sim.forces().timing().pair_load_imbalance()},
+      {"pair_shares", sim.forces().pair_ranges().shares()},
+      {"team_wait_share", waits.share()},
+      {"team_waits", io::team_waits_json(waits)},
+      {"thread_phases",
+       io::thread_phases_json(sim.forces().timing().thread_phases(), phases_before, threads)},
+      {"peak_rss_mib", peak_rss_mib()},
+      {"kernels",
+       {{"neighbor", now.neighbor - before.neighbor},
+        {"pair", pair_s},
+        {"reduce", now.reduce - before.reduce},
+        {"integrate", now.integrate - before.integrate}}}};
   return j;
 }
 
@@ -286,7 +287,7 @@ int run_bench(const BenchArgs& args) {
   std::vector<BenchEntry> entries;
   auto add_entries = [&](std::size_t ci) {
     std::vector<engine::PrefetchMode> modes = prefetch_modes;
-    if (modes.empty()) modes.push_back(sims[ci]->forces().prefetch());
+    if (modes.empty()) modes.push_back(sims[ci]->forces().prefetch().mode());
     for (int t : args.threads)
       for (engine::PrefetchMode mode : modes) {
         if (t == 1 && args.per_cpu) {

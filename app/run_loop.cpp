@@ -149,8 +149,8 @@ int run_loop(RunContext& ctx) {
   if (ctx.resumed) keep_window_samples(ctx.state, steady_from);
 
   const engine::KernelTimers timers_before = sim.timers();
-  const engine::TeamWaits waits_before = sim.forces().team_waits();
-  const std::vector<engine::ThreadPhases> phases_before = sim.forces().thread_phases();
+  const engine::TeamWaits waits_before = sim.forces().timing().team_waits();
+  const std::vector<engine::ThreadPhases> phases_before = sim.forces().timing().thread_phases();
   const std::int64_t step_before = sim.step_count();
   const std::int64_t builds_before = sim.neighbor_builds();
   double t_start = omp_get_wtime();
@@ -163,15 +163,15 @@ int run_loop(RunContext& ctx) {
     t.particles = static_cast<std::int64_t>(sim.particles().size());
     t.threads = ctx.threads;
     t.neighbor_builds = sim.neighbor_builds() - builds_before;
-    t.load_imbalance = sim.forces().pair_load_imbalance();
-    t.team_waits = sim.forces().team_waits().since(waits_before);
+    t.load_imbalance = sim.forces().timing().pair_load_imbalance();
+    t.team_waits = sim.forces().timing().team_waits().since(waits_before);
     t.thread_phases =
-        io::thread_phases_json(sim.forces().thread_phases(), phases_before, t.threads);
-    t.pair_shares = sim.forces().pair_shares();
-    t.pair_rebalances = sim.forces().pair_rebalances();
+        io::thread_phases_json(sim.forces().timing().thread_phases(), phases_before, t.threads);
+    t.pair_shares = sim.forces().pair_ranges().shares();
+    t.pair_rebalances = sim.forces().pair_ranges().rebalances();
     t.prefetch = p.run.prefetch;
-    t.prefetch_partners = sim.forces().prefetched_partners();
-    t.prefetch_records = sim.forces().prefetched_records();
+    t.prefetch_partners = sim.forces().prefetch().partners();
+    t.prefetch_records = sim.forces().prefetch().records();
     const auto& now = sim.timers();
     t.kernels.neighbor = now.neighbor - timers_before.neighbor;
     t.kernels.pair = now.pair - timers_before.pair;

@@ -129,12 +129,12 @@ void BM_StepLopsidedShares(benchmark::State& state) {
   }
   sim->set_pair_shares({0.95, 0.05});
   sim->step();  // the split in place, and a team of two
-  const std::vector<densa::engine::ThreadPhases> before = sim->forces().thread_phases();
+  const std::vector<densa::engine::ThreadPhases> before = sim->forces().timing().thread_phases();
   for (auto _ : state) {
     sim->set_pair_shares({0.95, 0.05});
     sim->step();
   }
-  const std::vector<densa::engine::ThreadPhases>& now = sim->forces().thread_phases();
+  const std::vector<densa::engine::ThreadPhases>& now = sim->forces().timing().thread_phases();
   omp_set_num_threads(threads);
   if (now.size() < 2 || before.size() < 2) {
     state.SkipWithError("no team of two (OMP_NUM_THREADS=1?)");

@@ -240,9 +240,13 @@ void Simulation::set_mean_active_direction() {
 void Simulation::evaluate_forces(double half_kick, bool detail, double spring_dt) {
   last_stats_ =
       forces_.compute(particles_, pairs_, box_, activity_, time_, spring_dt, half_kick, detail);
-  timers_.pair += forces_.pair_seconds;
-  timers_.reduce += forces_.reduce_seconds;
-  forces_.pair_seconds = forces_.reduce_seconds = 0.0;
+  add_pass_seconds();
+}
+
+void Simulation::add_pass_seconds() {
+  const PassSeconds s = forces_.timing().take_seconds();
+  timers_.pair += s.pair;
+  timers_.reduce += s.reduce;
 }
 
 bool Simulation::needs_rebuild(double m2) const {
@@ -388,12 +392,12 @@ void Simulation::advance(bool fuse_next) {
     LeesEdwardsBox next_box = box_;
     next_box.set_strain(params_.shear.rate * (static_cast<double>(step_ + 1) * dt_));
     next_drift = Drift::kernel(p, forces_.size_classes(), next_box, dt_, params_.shear.rate);
-    forces_.close_with(&next_drift, drift_result_.data(), params_.run.max_overlap);
+    forces_.fused_drift().arm(&next_drift, drift_result_.data(), params_.run.max_overlap);
   };
   // Whatever happens in this step, the force pass does not keep a pointer to next_drift.
   struct Disarm {
     ForceCompute& forces;
-    ~Disarm() { forces.close_with(nullptr, nullptr); }
+    ~Disarm() { forces.fused_drift().disarm(); }
   } disarm{forces_};
   const double half = 0.5 * dt_;
   if (drift_taken_) {
@@ -415,13 +419,11 @@ void Simulation::advance(bool fuse_next) {
     open_next_step();
     const bool done = forces_.compute_after(drift, last_stats_, p, pairs_, box_, activity_, time_,
                                             dt_, half, pair_detail_);
-    timers_.integrate += forces_.opening_seconds;
+    timers_.integrate += forces_.timing().opening_seconds();
     if (done) {
-      timers_.pair += forces_.pair_seconds;
-      timers_.reduce += forces_.reduce_seconds;
-      forces_.pair_seconds = forces_.reduce_seconds = 0.0;
+      add_pass_seconds();
     } else {
-      const Drift::ThreadResult all = drift.combined(forces_.opening_team);
+      const Drift::ThreadResult all = drift.combined(forces_.timing().opening_team());
       // Nothing downstream (images, cells, pairs) is defined for a position that is not a
       // number. (A spin that is not a number goes into the pair forces, whose health check
       // names the pair.)
@@ -432,10 +434,10 @@ void Simulation::advance(bool fuse_next) {
     }
   }
   // The particle pass took the next step's drift, unless the step fails its health check
-  // (ForceCompute::close_with): then the state the diagnostic reads is this step's.
-  if (fuse_next && forces_.closing_taken()) {
+  // (FusedDrift): then the state the diagnostic reads is this step's.
+  if (fuse_next && forces_.fused_drift().taken()) {
     drift_taken_ = true;
-    drift_team_ = forces_.closing_team();
+    drift_team_ = forces_.fused_drift().team();
   }
   check_health(last_stats_);
 }

@@ -55,8 +55,8 @@ class Simulation {
   // Tests and benchmarks: the threads' shares of the pair list from the next step on (they are
   // rebalanced from there; the results do not depend on them, engine/parallel/pair_ranges.hpp).
   void set_pair_shares(std::vector<double> shares) { forces_.set_pair_shares(std::move(shares)); }
-  // Start a new window for ForceCompute::pair_load_imbalance().
-  void reset_load_balance() { forces_.reset_load_balance(); }
+  // Start a new window for PassTiming::pair_load_imbalance().
+  void reset_load_balance() { forces_.timing().reset_load_balance(); }
 
   double time() const { return time_; }
   double strain() const { return params_.shear.rate * time_; }
@@ -100,6 +100,8 @@ class Simulation {
   // per-pair detail arrays (engine/force_pass/pair_forces.hpp); spring_dt: the time over which the
   // contact springs grow by the tangential surface velocity (dt, or 0 for refresh()).
   void evaluate_forces(double half_kick, bool detail, double spring_dt);
+  // The force pass's pair and particle seconds since the last call, into timers_.
+  void add_pass_seconds();
   // One step; fuse_next: its particle pass also opens the next step (run_steps).
   void advance(bool fuse_next);
   // n steps, the pair detail on the inner ones and the last as given (run_steps).

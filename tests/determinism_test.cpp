@@ -205,7 +205,7 @@ TEST(Determinism, PrefetchOnOrOffGivesTheSameRun) {
       p.lubrication.enabled = lubrication;
       p.run.prefetch = prefetch;
       engine::Simulation sim(p);
-      EXPECT_EQ(sim.forces().prefetch(), engine::prefetch_mode_from(prefetch));
+      EXPECT_EQ(sim.forces().prefetch().mode(), engine::prefetch_mode_from(prefetch));
       // Half the steps through the per-pair records, half through the per-particle sums.
       sim.run_steps(200);
       sim.set_pair_detail(false);

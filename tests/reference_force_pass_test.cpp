@@ -126,7 +126,7 @@ TEST(ReferenceForcePass, EngineMatchesTheNaiveReferenceOnADenseShearedActiveStat
           forces.compute(p, pairs, state.box, state.activity, state.time, state.dt, 0.0, detail);
       ASSERT_TRUE(stats.finite);
       if (threads == 2) {
-        EXPECT_GT(forces.cut_particles(), 0u);  // shared by the two shares
+        EXPECT_GT(forces.pair_ranges().cut_particles(), 0u);  // shared by the two shares
       }
       const double f_err = worst_relative(p.force, ref.force, ref.force_scale);
       const double t_err = worst_relative(p.torque, ref.torque, ref.torque_scale);

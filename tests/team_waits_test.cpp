@@ -25,11 +25,11 @@ TEST(TeamWaits, NoneWithOneThread) {
   omp_set_num_threads(1);
   engine::Simulation sim(system_of(2000));
   sim.run_steps(10);
-  const engine::TeamWaits& w = sim.forces().team_waits();
+  const engine::TeamWaits& w = sim.forces().timing().team_waits();
   EXPECT_EQ(w.team_seconds, 0.0);
   EXPECT_EQ(w.total(), 0.0);
   EXPECT_EQ(w.share(), 0.0);
-  EXPECT_TRUE(sim.forces().thread_phases().empty());
+  EXPECT_TRUE(sim.forces().timing().thread_phases().empty());
 }
 
 // Steps one at a time and in a batch (whose particle passes also take the next drift), with a
@@ -37,17 +37,17 @@ TEST(TeamWaits, NoneWithOneThread) {
 TEST(TeamWaits, TheThreadsPartsAndWaitsAddUpToTheTeamsTime) {
   omp_set_num_threads(2);
   engine::Simulation sim(system_of(2000));
-  const engine::TeamWaits before = sim.forces().team_waits();
-  const std::vector<engine::ThreadPhases> phases_before = sim.forces().thread_phases();
+  const engine::TeamWaits before = sim.forces().timing().team_waits();
+  const std::vector<engine::ThreadPhases> phases_before = sim.forces().timing().thread_phases();
   sim.set_pair_shares({0.95, 0.05});
   const double from = omp_get_wtime();
   for (int k = 0; k < 5; ++k) sim.step();
   sim.run_steps(10);
   const double wall = omp_get_wtime() - from;
   ASSERT_EQ(sim.forces().pair_ranges().ranges(), 2u);
-  const std::vector<engine::ThreadPhases>& now = sim.forces().thread_phases();
+  const std::vector<engine::ThreadPhases>& now = sim.forces().timing().thread_phases();
   ASSERT_EQ(now.size(), 2u);
-  const engine::TeamWaits w = sim.forces().team_waits().since(before);
+  const engine::TeamWaits w = sim.forces().timing().team_waits().since(before);
   engine::ThreadPhases t[2];
   for (std::size_t r = 0; r < 2; ++r)
     t[r] = now[r].since(r < phases_before.size() ? phases_before[r] : engine::ThreadPhases{});
@@ -79,10 +79,10 @@ TEST(TeamWaits, TheThreadsPartsAndWaitsAddUpToTheTeamsTime) {
 TEST(TeamWaits, RecordsOnlyGrowAndSinceIsTheirDifference) {
   omp_set_num_threads(2);
   engine::Simulation sim(system_of(2000));
-  const engine::TeamWaits a = sim.forces().team_waits();
-  const std::vector<engine::ThreadPhases> pa = sim.forces().thread_phases();
+  const engine::TeamWaits a = sim.forces().timing().team_waits();
+  const std::vector<engine::ThreadPhases> pa = sim.forces().timing().thread_phases();
   sim.run_steps(5);
-  const engine::TeamWaits b = sim.forces().team_waits();
+  const engine::TeamWaits b = sim.forces().timing().team_waits();
   const engine::TeamWaits d = b.since(a);
   EXPECT_EQ(d.after_opening, b.after_opening - a.after_opening);
   EXPECT_EQ(d.after_pairs, b.after_pairs - a.after_pairs);
@@ -92,7 +92,7 @@ TEST(TeamWaits, RecordsOnlyGrowAndSinceIsTheirDifference) {
   EXPECT_GE(d.after_pairs, 0.0);
   EXPECT_GE(d.at_end, 0.0);
   EXPECT_GT(d.team_seconds, 0.0);
-  const std::vector<engine::ThreadPhases>& pb = sim.forces().thread_phases();
+  const std::vector<engine::ThreadPhases>& pb = sim.forces().timing().thread_phases();
   ASSERT_EQ(pb.size(), 2u);
   for (std::size_t r = 0; r < pb.size(); ++r) {
     const engine::ThreadPhases q = pb[r].since(r < pa.size() ? pa[r] : engine::ThreadPhases{});

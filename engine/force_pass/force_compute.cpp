@@ -21,18 +21,6 @@ ForceCompute::ForceCompute(const Parameters& p)
       prefetch_(prefetch_mode_from(p.run.prefetch)),
       viscosity_(p.fluid.viscosity) {}
 
-double ForceCompute::pair_load_imbalance() const {
-  double sum = 0.0, worst = 0.0;
-  int used = 0;
-  for (double t : thread_pair_seconds_) {
-    if (t <= 0.0) continue;
-    sum += t;
-    worst = std::max(worst, t);
-    ++used;
-  }
-  return used > 1 ? worst / (sum / used) - 1.0 : 0.0;
-}
-
 double ForceCompute::team_max_overlap(int team) const {
   double worst = 0.0;
   for (int t = 0; t < team; ++t)
@@ -68,18 +56,6 @@ ContactForce ForceCompute::contact_forces(const ParticleStore& p, const PairList
   return spring_forces(contact_, g, pairs.history()[k]);
 }
 
-namespace {
-
-bool gathers_exceed_l2(std::size_t n) {
-  return n * (3 * sizeof(Vec3) + sizeof(std::int32_t)) > l2_cache_bytes();
-}
-
-bool records_exceed_caches(std::size_t npairs) {
-  return npairs * sizeof(PairSum) > 16 * l2_cache_bytes();
-}
-
-}  // namespace
-
 ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEdwardsBox& box,
                                  const Activity& activity, double time, double dt, double half_kick,
                                  bool detail) {
@@ -95,162 +71,180 @@ bool ForceCompute::compute_after(Opening& opening, ForceStats& stats, ParticleSt
   return evaluate(&opening, stats, p, pairs, box, activity, time, dt, half_kick, detail);
 }
 
-bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& p, PairList& pairs,
-                            const LeesEdwardsBox& box, const Activity& activity, double time,
-                            double dt, double half_kick, bool detail) {
-  const double t0 = omp_get_wtime();
-  pair_forces_.resize(pairs.size(), detail);
-  prepare(p, pairs);
-  const std::size_t nthreads = static_cast<std::size_t>(omp_get_max_threads());
-  if (thread_pair_seconds_.size() < nthreads) thread_pair_seconds_.resize(nthreads, 0.0);
-
-  const std::size_t n = p.size();
-  const bool in_team = opens_team(n);
-  ranges_.update(pairs, n, in_team ? nthreads : 1);
-  balance_window_.resize(ranges_.ranges());
-  if (particle_sum_.size() != n) assign_on_huge_pages(particle_sum_, n, PairSum{});
-  prefetch_partners_ = prefetch_ == PrefetchMode::on ||
-                       (prefetch_ == PrefetchMode::automatic && gathers_exceed_l2(n));
-  prefetch_records_ = prefetch_ == PrefetchMode::on ||
-                      (prefetch_ == PrefetchMode::automatic && records_exceed_caches(pairs.size()));
-  double max_overlap = 0.0;
-  bool finite = true;
-  double t1 = t0, t_opened = t0;
+// One evaluation's arguments and what its master thread notes for the timers, as every thread
+// of its pass reads them.
+struct ForceCompute::Evaluation {
+  Opening* opening;
+  ParticleStore& p;
+  PairList& pairs;
+  const LeesEdwardsBox& box;
+  const Activity& activity;
+  double time, dt, half_kick;
+  bool detail;
+  double t_begin = 0.0, t_opened = 0.0, t_pairs_done = 0.0;
   // What opening->proceed() said inside the pass (asked once: a fused drift of the next step
   // writes over what it reads, in the particle pass).
   bool proceeded = true;
+};
 
-  // The pass, run by each thread of the team (or alone, without a region: opens_team).
-  auto pass = [&] {
-    const auto me = static_cast<std::size_t>(omp_get_thread_num());
-    ThreadResult& mine = thread_result_[me];
-    const bool teamed = omp_get_num_threads() > 1;
-    // Waits are timed in a team only (a thread alone never waits).
-    auto timed_wait = [&](double& waited) {
-      const double from = teamed ? omp_get_wtime() : 0.0;
-      barrier_.wait(omp_get_num_threads());
-      if (teamed) waited = omp_get_wtime() - from;
-    };
-    mine.wait_after_opening = mine.wait_after_pairs = 0.0;
-    mine.opening_seconds = mine.pair_seconds = mine.particle_seconds = 0.0;
-    if (opening) {
-      const double opening_from = teamed ? omp_get_wtime() : 0.0;
-      opening->run(omp_get_thread_num(), omp_get_num_threads());
-      if (teamed) mine.opening_seconds = omp_get_wtime() - opening_from;
-      timed_wait(mine.wait_after_opening);
-      const bool go = opening->proceed(omp_get_num_threads());
-#pragma omp master
-      {
-        t_opened = omp_get_wtime();
-        proceeded = go;
-      }
-      if (!go) {
-        if (teamed) mine.done_at = omp_get_wtime();
-        return;
-      }
-    }
-    // ---- pair pass ------------------------------------------------------------------------
-    double thread_max_overlap = 0.0;
-    const double busy_from = omp_get_wtime();
-    if (lubrication_on_) {
-      if (detail) {
-        pair_pass<true, true>(p, pairs, box, dt, thread_max_overlap);
-      } else {
-        pair_pass<true, false>(p, pairs, box, dt, thread_max_overlap);
-      }
-    } else {
-      if (detail) {
-        pair_pass<false, true>(p, pairs, box, dt, thread_max_overlap);
-      } else {
-        pair_pass<false, false>(p, pairs, box, dt, thread_max_overlap);
-      }
-    }
-    const double busy = omp_get_wtime() - busy_from;
-    thread_pair_seconds_[me] += busy;
-    mine.pair_seconds = busy;
-    // One range per thread (the whole team): the busy time is that range's.
-    if (static_cast<std::size_t>(omp_get_num_threads()) == ranges_.ranges())
-      balance_window_.record(me, busy);
-    mine.max_overlap = thread_max_overlap;
-    timed_wait(mine.wait_after_pairs);
-#pragma omp master
-    t1 = omp_get_wtime();
-    const double particles_from = teamed ? omp_get_wtime() : 0.0;
-
-    // ---- particle pass (engine/force_pass/particle_pass.cpp)
-    // ------------------------------------------ It takes the next step's drift too (close_with)
-    // unless the team's largest overlap already fails the step's health check: the state the
-    // failure reports is then the step's own.
-    const bool next_drift = closing_ && team_max_overlap(omp_get_num_threads()) <= closing_limit_;
-    const bool thread_finite =
-        particle_pass(p, pairs, box, activity, time, half_kick, detail, me,
-                      static_cast<std::size_t>(omp_get_num_threads()), next_drift);
-    mine.finite = thread_finite;
-    if (teamed) {
-      mine.done_at = omp_get_wtime();
-      mine.particle_seconds = mine.done_at - particles_from;
-    }
-  };
-  if (thread_result_.size() < nthreads) thread_result_.resize(nthreads);
+bool ForceCompute::evaluate(Opening* opening, ForceStats& stats, ParticleStore& p, PairList& pairs,
+                            const LeesEdwardsBox& box, const Activity& activity, double time,
+                            double dt, double half_kick, bool detail) {
+  Evaluation e{opening, p, pairs, box, activity, time, dt, half_kick, detail};
+  e.t_begin = e.t_opened = e.t_pairs_done = omp_get_wtime();
+  const bool in_team = begin_evaluation(e);
   int team_size = 1;
   if (in_team) {
-    const double region_from = omp_get_wtime();
+    team_size = run_team(e);
+  } else {
+    thread_pass(e);
+  }
+  timing_.set_opening(e.t_opened - e.t_begin, team_size);
+  if (opening && !e.proceeded) return false;
+  end_evaluation(e, stats, team_size);
+  return true;
+}
+
+// The sizes, the threads' pair ranges and what to prefetch, for this evaluation. True when the
+// pass runs in a team (opens_team).
+bool ForceCompute::begin_evaluation(const Evaluation& e) {
+  pair_forces_.resize(e.pairs.size(), e.detail);
+  prepare(e.p, e.pairs);
+  const std::size_t nthreads = static_cast<std::size_t>(omp_get_max_threads());
+  timing_.reserve(nthreads);
+  if (thread_result_.size() < nthreads) thread_result_.resize(nthreads);
+  const std::size_t n = e.p.size();
+  const bool in_team = opens_team(n);
+  ranges_.update(e.pairs, n, in_team ? nthreads : 1);
+  balance_window_.resize(ranges_.ranges());
+  if (particle_sum_.size() != n) assign_on_huge_pages(particle_sum_, n, PairSum{});
+  prefetch_.choose(n, e.pairs.size());
+  return in_team;
+}
+
+// The pass in one parallel region; then each thread's waits and phases into the team's totals.
+// Returns the team's size.
+int ForceCompute::run_team(Evaluation& e) {
+  int team_size = 1;
+  const double region_from = omp_get_wtime();
 #pragma omp parallel
-    {
+  {
 #pragma omp master
-      team_size = omp_get_num_threads();
-      pass();
-    }
-    const double region_to = omp_get_wtime();
-    if (team_size > 1) {
-      if (thread_phases_.size() < static_cast<std::size_t>(team_size))
-        thread_phases_.resize(static_cast<std::size_t>(team_size));
-      for (int r = 0; r < team_size; ++r) {
-        const ThreadResult& result = thread_result_[static_cast<std::size_t>(r)];
-        const double at_end = std::max(0.0, region_to - result.done_at);
-        team_waits_.after_opening += result.wait_after_opening;
-        team_waits_.after_pairs += result.wait_after_pairs;
-        team_waits_.at_end += at_end;
-        ThreadPhases& phases = thread_phases_[static_cast<std::size_t>(r)];
-        phases.opening += result.opening_seconds;
-        phases.pairs += result.pair_seconds;
-        phases.particles += result.particle_seconds;
-        phases.wait_after_opening += result.wait_after_opening;
-        phases.wait_after_pairs += result.wait_after_pairs;
-        phases.wait_at_end += at_end;
-      }
-      team_waits_.team_seconds += team_size * (region_to - region_from);
+    team_size = omp_get_num_threads();
+    thread_pass(e);
+  }
+  const double region_to = omp_get_wtime();
+  if (team_size > 1)
+    timing_.record_team(team_size, region_to - region_from, region_to,
+                        [&](int r) -> const ThreadTimes& {
+                          return thread_result_[static_cast<std::size_t>(r)].times;
+                        });
+  return team_size;
+}
+
+// The team's barrier; the wait is timed in a team only (a thread alone never waits).
+void ForceCompute::wait_for_team(double& waited) {
+  const bool teamed = omp_get_num_threads() > 1;
+  const double from = teamed ? omp_get_wtime() : 0.0;
+  barrier_.wait(omp_get_num_threads());
+  if (teamed) waited = omp_get_wtime() - from;
+}
+
+// The pass, as each thread of the team (or the caller alone, without a region) runs it: the
+// opening, the pair pass, a barrier, the particle pass.
+void ForceCompute::thread_pass(Evaluation& e) {
+  const auto me = static_cast<std::size_t>(omp_get_thread_num());
+  ThreadResult& mine = thread_result_[me];
+  const bool teamed = omp_get_num_threads() > 1;
+  ThreadTimes& times = mine.times;
+  times = ThreadTimes{};
+  if (e.opening && !run_opening(e, mine)) {
+    if (teamed) times.done_at = omp_get_wtime();
+    return;
+  }
+  run_pair_pass(e, mine);
+  wait_for_team(times.wait_after_pairs);
+#pragma omp master
+  e.t_pairs_done = omp_get_wtime();
+  const double particles_from = teamed ? omp_get_wtime() : 0.0;
+  // The particle pass (engine/force_pass/particle_pass.cpp) takes the next step's drift too
+  // (fused_drift_) unless the team's largest overlap already fails the step's health check: the
+  // state the failure reports is then the step's own.
+  const bool next_drift = fused_drift_.takes(team_max_overlap(omp_get_num_threads()));
+  mine.finite = particle_pass(e.p, e.pairs, e.box, e.activity, e.time, e.half_kick, e.detail, me,
+                              static_cast<std::size_t>(omp_get_num_threads()), next_drift);
+  if (teamed) {
+    times.done_at = omp_get_wtime();
+    times.particles = times.done_at - particles_from;
+  }
+}
+
+// The opening on this thread, then the barrier after it: whether the pass goes on (the same
+// answer on every thread).
+bool ForceCompute::run_opening(Evaluation& e, ThreadResult& mine) {
+  const bool teamed = omp_get_num_threads() > 1;
+  const double opening_from = teamed ? omp_get_wtime() : 0.0;
+  e.opening->run(omp_get_thread_num(), omp_get_num_threads());
+  if (teamed) mine.times.opening = omp_get_wtime() - opening_from;
+  wait_for_team(mine.times.wait_after_opening);
+  const bool go = e.opening->proceed(omp_get_num_threads());
+#pragma omp master
+  {
+    e.t_opened = omp_get_wtime();
+    e.proceeded = go;
+  }
+  return go;
+}
+
+// This thread's share of the pair pass, in the variant of (lubrication, detail); its busy time
+// for the load imbalance and the balance window.
+void ForceCompute::run_pair_pass(Evaluation& e, ThreadResult& mine) {
+  const auto me = static_cast<std::size_t>(omp_get_thread_num());
+  double thread_max_overlap = 0.0;
+  const double busy_from = omp_get_wtime();
+  if (lubrication_on_) {
+    if (e.detail) {
+      pair_pass<true, true>(e.p, e.pairs, e.box, e.dt, thread_max_overlap);
+    } else {
+      pair_pass<true, false>(e.p, e.pairs, e.box, e.dt, thread_max_overlap);
     }
   } else {
-    pass();
+    if (e.detail) {
+      pair_pass<false, true>(e.p, e.pairs, e.box, e.dt, thread_max_overlap);
+    } else {
+      pair_pass<false, false>(e.p, e.pairs, e.box, e.dt, thread_max_overlap);
+    }
   }
-  opening_seconds = t_opened - t0;
-  opening_team = team_size;
-  if (opening && !proceeded) return false;
-  if (closing_) {
-    closing_team_ = team_size;
-    closing_taken_ = team_max_overlap(team_size) <= closing_limit_;
-    closing_ = nullptr;
-    closing_results_ = nullptr;
-  }
-  for (int r = 0; r < team_size; ++r) {
+  const double busy = omp_get_wtime() - busy_from;
+  timing_.add_pair_busy(me, busy);
+  mine.times.pairs = busy;
+  // One range per thread (the whole team): the busy time is that range's.
+  if (static_cast<std::size_t>(omp_get_num_threads()) == ranges_.ranges())
+    balance_window_.record(me, busy);
+  mine.max_overlap = thread_max_overlap;
+}
+
+// After the pass: the fused drift's outcome, the team's health, the timers and, when a balance
+// window closes, the threads' new shares of the pairs.
+void ForceCompute::end_evaluation(const Evaluation& e, ForceStats& stats, int team) {
+  if (fused_drift_.armed()) fused_drift_.finish(team, team_max_overlap(team));
+  double max_overlap = 0.0;
+  bool finite = true;
+  for (int r = 0; r < team; ++r) {
     const ThreadResult& result = thread_result_[static_cast<std::size_t>(r)];
     max_overlap = std::max(max_overlap, result.max_overlap);
     finite = finite && result.finite;
   }
-  const double t2 = omp_get_wtime();
-  pair_seconds += t1 - t_opened;
-  reduce_seconds += t2 - t1;
-  // The threads' shares of the pairs may move towards their speeds when a balance window
-  // closes (engine/parallel/balance_window.hpp), from each range's median busy time in it.
+  const double t_end = omp_get_wtime();
+  timing_.add_seconds(e.t_pairs_done - e.t_opened, t_end - e.t_pairs_done);
+  // The shares may move towards the threads' speeds when a balance window closes
+  // (engine/parallel/balance_window.hpp), from each range's median busy time in it.
   if (balance_window_.close_evaluation()) {
     ranges_.rebalance(balance_window_.typical());
     balance_window_.restart();
   }
-
   stats.max_overlap = max_overlap;
   stats.finite = finite;
-  return true;
 }
 
 }  // namespace densa::engine

@@ -14,12 +14,13 @@
 #include <cmath>
 #include <cstdint>
 
+#include "engine/force_pass/fused_drift.hpp"
 #include "engine/force_pass/pair_forces.hpp"
+#include "engine/force_pass/prefetch_policy.hpp"
 #include "engine/neighbors/pair_list.hpp"
 #include "engine/parallel/balance_window.hpp"
-#include "engine/parallel/kernel_timers.hpp"
 #include "engine/parallel/pair_ranges.hpp"
-#include "engine/parallel/prefetch.hpp"
+#include "engine/parallel/pass_timing.hpp"
 #include "engine/parallel/spin_barrier.hpp"
 #include "engine/parameters.hpp"
 #include "engine/physics/activity.hpp"
@@ -62,29 +63,14 @@ class ForceCompute {
   };
   // compute() after `opening`, in the same region. False when opening.proceed() said no: then
   // nothing was computed, and the caller computes the forces (compute()) once it is ready.
-  // opening_seconds: the time to the end of the opening (and its barrier).
+  // timing().opening_seconds(): the time to the end of the opening (and its barrier).
   bool compute_after(Opening& opening, ForceStats& stats, ParticleStore& particles, PairList& pairs,
                      const LeesEdwardsBox& box, const Activity& activity, double time, double dt,
                      double half_kick, bool detail);
-  double opening_seconds = 0.0;
-  int opening_team = 1;  // how many threads ran the last opening
 
-  // The next evaluation that runs its particle pass also takes, for each particle right after its
-  // closing half kick, the opening half kick and drift of the following step (`drift`, with the
-  // box at that step's time), each thread into results[thread], unless the team's largest
-  // overlap is above `overlap_limit` (the step fails its health check: run.max_overlap) or the
-  // particle's force is not a number; closing_taken() and closing_team() then say whether it did
-  // and on how many threads. One evaluation only (Simulation::run_steps; docs/performance.md,
-  // "The passes over particles"). `drift` and `results` must outlive it;
-  // close_with(nullptr, nullptr) disarms it.
-  void close_with(const DriftKernel* drift, DriftResult* results, double overlap_limit = 0.0) {
-    closing_ = drift;
-    closing_results_ = results;
-    closing_limit_ = overlap_limit;
-    closing_taken_ = false;
-  }
-  bool closing_taken() const { return closing_taken_; }
-  int closing_team() const { return closing_team_; }
+  // Armed, the next evaluation that runs its particle pass also takes the following step's opening
+  // half kick and drift, particle by particle (a particle whose force is not a number excepted).
+  FusedDrift& fused_drift() { return fused_drift_; }
 
   const PairForces& pair_forces() const { return pair_forces_; }
   // The contact part of pair k's force at the last evaluation (k touching: state has
@@ -100,35 +86,17 @@ class ForceCompute {
   void prepare(const ParticleStore& particles, const PairList& pairs);
   const LubricationModel& lubrication_model() const { return lubrication_; }
   bool lubrication_enabled() const { return lubrication_on_; }
-  PrefetchMode prefetch() const { return prefetch_; }
-  void set_prefetch(PrefetchMode mode) { prefetch_ = mode; }
-  // What the last evaluation prefetched: the pair loop's partners, the per-particle pass's
-  // pair records (by size under PrefetchMode::automatic).
-  bool prefetched_partners() const { return prefetch_partners_; }
-  bool prefetched_records() const { return prefetch_records_; }
-  // The threads' split of the pair list at the last evaluation, and the particles whose pairs
-  // two threads share (PairRanges).
+  // What the pass prefetches, and what the last evaluation did.
+  const PrefetchPolicy& prefetch() const { return prefetch_; }
+  void set_prefetch(PrefetchMode mode) { prefetch_.set_mode(mode); }
+  // The threads' split of the pair list at the last evaluation: their shares, how often those
+  // were rebalanced, the particles whose pairs two threads share (PairRanges).
   const PairRanges& pair_ranges() const { return ranges_; }
-  std::size_t cut_particles() const { return ranges_.cut_particles(); }
-  // The threads' shares of the pair list, and how often they were rebalanced (PairRanges).
-  const std::vector<double>& pair_shares() const { return ranges_.shares(); }
-  std::int64_t pair_rebalances() const { return ranges_.rebalances(); }
   // Tests and benchmarks: start the following evaluations from these shares.
   void set_pair_shares(std::vector<double> shares) { ranges_.set_shares(std::move(shares)); }
-
-  // Busy time of the slowest thread over the mean, minus 1, in the pair pass (0: balanced),
-  // accumulated since the last reset_load_balance().
-  double pair_load_imbalance() const;
-  void reset_load_balance() { thread_pair_seconds_.assign(thread_pair_seconds_.size(), 0.0); }
-
-  // What the threads of the force pass's teams spent waiting for one another (TeamWaits), since
-  // the ForceCompute was made.
-  const TeamWaits& team_waits() const { return team_waits_; }
-  // Per thread of the team, its time in each part of the pass (empty until a team ran).
-  const std::vector<ThreadPhases>& thread_phases() const { return thread_phases_; }
-
-  double pair_seconds = 0.0;
-  double reduce_seconds = 0.0;
+  // The pass's clocks: load imbalance, team waits, thread phases, the passes' seconds.
+  const PassTiming& timing() const { return timing_; }
+  PassTiming& timing() { return timing_; }
 
   // The particle pass alone (engine/force_pass/particle_pass.cpp), as thread `me` of a team of
   // `team` runs it after the pair pass: for the benchmarks, after an evaluation of the same state
@@ -144,10 +112,7 @@ class ForceCompute {
   ContactModel contact_;
   LubricationModel lubrication_;
   bool lubrication_on_ = true;
-  PrefetchMode prefetch_ = PrefetchMode::automatic;
-  // By size (prefetch_): the pair loop's partners and the per-particle pass's own fields, once
-  // the per-particle fields overflow L2; the pair records, once they overflow 16 L2s.
-  bool prefetch_partners_ = false, prefetch_records_ = false;
+  PrefetchPolicy prefetch_;
   double viscosity_ = 0.1;
   PairForces pair_forces_;
   PairRanges ranges_;
@@ -158,14 +123,23 @@ class ForceCompute {
   PairConstants constants_[2][2];  // by size class (type & 1) of i and j
   std::int64_t table_build_ = -1;
   void refresh_constants(const ParticleStore& particles);
+  // ForceCompute::evaluate, step by step (engine/force_pass/force_compute.cpp).
+  struct Evaluation;
+  struct ThreadResult;
   bool evaluate(Opening* opening, ForceStats& stats, ParticleStore& particles, PairList& pairs,
                 const LeesEdwardsBox& box, const Activity& activity, double time, double dt,
                 double half_kick, bool detail);
+  bool begin_evaluation(const Evaluation& e);
+  int run_team(Evaluation& e);
+  void thread_pass(Evaluation& e);
+  bool run_opening(Evaluation& e, ThreadResult& mine);
+  void run_pair_pass(Evaluation& e, ThreadResult& mine);
+  void wait_for_team(double& waited);
+  void end_evaluation(const Evaluation& e, ForceStats& stats, int team);
   // engine/force_pass/pair_pass.cpp
   template <bool kLubrication, bool kDetail>
   void pair_pass(ParticleStore& particles, PairList& pairs, const LeesEdwardsBox& box, double dt,
                  double& max_overlap);
-  std::vector<double> thread_pair_seconds_;
   BalanceWindow balance_window_;  // the pair pass's busy times, for ranges_.rebalance
   // Between the pair pass and the particle pass; each thread's largest overlap and health, one
   // cache line each, combined after the pass (no critical section: an uncontended one is cheap,
@@ -174,17 +148,10 @@ class ForceCompute {
   struct alignas(64) ThreadResult {
     double max_overlap = 0.0;
     bool finite = true;
-    double wait_after_opening = 0.0, wait_after_pairs = 0.0;
-    double opening_seconds = 0.0, pair_seconds = 0.0, particle_seconds = 0.0;
-    double done_at = 0.0;  // when the thread's part of the pass ended
+    ThreadTimes times;
   };
-  TeamWaits team_waits_;
-  std::vector<ThreadPhases> thread_phases_;
-  const DriftKernel* closing_ = nullptr;  // close_with()
-  DriftResult* closing_results_ = nullptr;
-  double closing_limit_ = 0.0;
-  bool closing_taken_ = false;
-  int closing_team_ = 1;
+  PassTiming timing_;
+  FusedDrift fused_drift_;
   // The largest overlap over the first `team` threads' pair passes (after the barrier that ends
   // them, or after the region).
   double team_max_overlap(int team) const;

@@ -18,6 +18,9 @@
 //
 // Every run's config is built as `densa run BASE --set ...` would build it and validated the
 // same way before anything is created: errors name the key, the file and the line.
+// The reading goes in steps, each in a file of its own: the TOML of the file (sweep_toml), the
+// values of an axis (sweep_axis), the grid (sweep_grid), [sweep.slurm] (sweep_slurm_table), the
+// runs (sweep_runs) and their directory names (sweep_run_name).
 #pragma once
 
 #include <cstdint>
@@ -59,10 +62,5 @@ struct SweepSpec {
 
 // Throws InputError (exit 2) for anything the sweep file or a run's config gets wrong.
 SweepSpec load_sweep(const std::filesystem::path& file);
-
-// The short name of a config key in directory names: "system.phi" -> "phi", "active.force" ->
-// "fa", "active.fraction" -> "ca", "active.persistence" -> "tau", "contact.friction" -> "mu";
-// other keys by their name after the section.
-std::string key_label(const std::string& key);
 
 }  // namespace densa::app

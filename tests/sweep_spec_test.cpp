@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <set>
 
+#include "app/sweep_run_name.hpp"
 #include "app/sweep_spec.hpp"
 #include "engine/errors.hpp"
 #include "io/config.hpp"

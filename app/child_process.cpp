@@ -142,4 +142,10 @@ fs::path find_on_path(const std::string& name) {
   return {};
 }
 
+std::string exit_text(int status) {
+  if (WIFEXITED(status)) return fmt::format("exit {}", WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return fmt::format("killed by signal {}", WTERMSIG(status));
+  return "ended";
+}
+
 }  // namespace densa::app

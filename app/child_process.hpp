@@ -28,4 +28,7 @@ int run_program(const std::vector<std::string>& argv, std::string& output);
 // The executable `name` on PATH, or empty.
 std::filesystem::path find_on_path(const std::string& name);
 
+// How a child ended, from its waitpid status: "exit 3", "killed by signal 9", or "ended".
+std::string exit_text(int status);
+
 }  // namespace densa::app

@@ -4,6 +4,7 @@
 
 #include "app/collect_command.hpp"
 #include "app/sweep_runner.hpp"
+#include "app/sweep_task.hpp"
 
 namespace densa::app {
 

@@ -47,30 +47,6 @@ engine::Parameters bench_case_params(const std::string& name,
   return p;
 }
 
-std::vector<BenchRatios> bench_ratios(const std::vector<BenchEntry>& entries,
-                                      const std::vector<std::vector<double>>& speed) {
-  std::vector<BenchRatios> out(entries.size());
-  for (const auto& round : speed)
-    for (std::size_t e = 0; e < entries.size(); ++e) {
-      const BenchEntry& me = entries[e];
-      double one = 0.0;
-      int ones = 0;
-      for (std::size_t o = 0; o < entries.size(); ++o) {
-        const BenchEntry& other = entries[o];
-        if (me.case_index > 0 && other.case_index == 0 && other.threads == me.threads &&
-            other.mode == me.mode && other.cpu == me.cpu)
-          out[e].to_first_case.push_back(round[e] / round[o]);
-        if (me.threads > 1 && other.case_index == me.case_index && other.threads == 1 &&
-            other.mode == me.mode) {
-          one += round[o];
-          ++ones;
-        }
-      }
-      if (ones > 0) out[e].to_one_thread.push_back(round[e] / (one / ones));
-    }
-  return out;
-}
-
 namespace {
 
 struct BenchArgs {
@@ -211,12 +187,6 @@ void pin_master(int cpu, const std::vector<int>& cpus) {
   pthread_setaffinity_np(pthread_self(), sizeof set, &set);
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
-}
-
 // Under an entry of a team (--per-thread): each thread's microseconds per step in the drift, the
 // pair pass and the particle pass, and its waits after each (engine::ThreadPhases).
 void print_thread_phases(const nlohmann::json& entry, double steps) {
@@ -231,134 +201,157 @@ void print_thread_phases(const nlohmann::json& entry, double steps) {
   }
 }
 
-// After several rounds (or pinned entries), per entry: the median speed and its spread over the
-// rounds, and the medians of the ratios of bench_ratios().
-void print_round_summary(const std::vector<std::string>& cases,
-                         const std::vector<std::unique_ptr<engine::Simulation>>& sims,
-                         const std::vector<BenchEntry>& entries,
-                         const std::vector<std::vector<double>>& speed) {
-  const std::size_t rounds = speed.size();
-  std::cout << fmt::format(
-      "\nOver {} round{} (median [min, max]):\n{:<14} {:>7} {:>3} {:>4} {:>4} {:>27} {:>23} "
-      "{:>23}\n",
-      rounds, rounds > 1 ? "s" : "", "case", "N", "thr", "pf", "cpu", "part-steps/s",
-      "/ first case", "/ 1 thread");
-  auto spread = [](const std::vector<double>& v, const char* format) {
-    if (v.empty()) return std::string("-");
-    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-    return fmt::format(fmt::runtime(format), median(v), *lo, *hi);
-  };
-  const std::vector<BenchRatios> ratios = bench_ratios(entries, speed);
-  for (std::size_t e = 0; e < entries.size(); ++e) {
-    const BenchEntry& me = entries[e];
-    std::vector<double> v;
-    for (const auto& round : speed) v.push_back(round[e]);
-    std::cout << fmt::format(
-        "{:<14} {:>7} {:>3} {:>4} {:>4} {:>27} {:>23} {:>23}\n", case_label(cases[me.case_index]),
-        sims[me.case_index]->params().system.n, me.threads, engine::prefetch_mode_name(me.mode),
-        me.cpu >= 0 ? std::to_string(me.cpu) : "all", spread(v, "{:.4g} [{:.4g}, {:.4g}]"),
-        spread(ratios[e].to_first_case, "{:.3f} [{:.3f}, {:.3f}]"),
-        spread(ratios[e].to_one_thread, "{:.3f} [{:.3f}, {:.3f}]"));
-  }
-}
+// `densa bench`'s run: the list of entries of every case, gone through --rounds times; a
+// table line per entry, then (several rounds or --per-cpu) the summary of the rounds.
+class BenchRun {
+ public:
+  explicit BenchRun(const BenchArgs& args);
+  int run();
 
-int run_bench(const BenchArgs& args) {
-  for (int t : args.threads) check_thread_count(t, 1, "--threads");  // before any packing
+ private:
+  void print_header() const;
+  void add_entries(std::size_t ci);
+  void load_every_case();
+  void run_round(int round);
+  void run_entry(int round, std::size_t ci, const BenchEntry& e);
+  void print_line(int round, std::size_t ci, const BenchEntry& e, const nlohmann::json& j) const;
+  void print_summary() const;
+
+  const BenchArgs& args_;
+  std::vector<engine::PrefetchMode> prefetch_modes_;  // empty: the case's own
+  std::vector<int> cpus_;                             // --per-cpu: the CPUs to pin to
+  // Several rounds, or pinned entries, compare entries in one summary: all cases stay loaded.
+  // Otherwise one case at a time (its peak RSS is then its own, plus the earlier ones').
+  bool summary_;
+  nlohmann::json all_ = nlohmann::json::array();
+  std::vector<std::unique_ptr<engine::Simulation>> sims_;
+  std::vector<BenchEntry> entries_;
+  std::vector<std::vector<double>> speed_;  // [round][entry]: particle-steps per second
+};
+
+// The thread counts and prefetch modes are checked before any packing.
+BenchRun::BenchRun(const BenchArgs& args)
+    : args_(args), summary_(args.rounds > 1 || args.per_cpu), sims_(args.cases.size()) {
+  for (int t : args.threads) check_thread_count(t, 1, "--threads");
   if (!args.threads.empty()) {
     const std::string w = oversubscription_warning(
         *std::max_element(args.threads.begin(), args.threads.end()), available_cpus());
     if (!w.empty()) std::cerr << "densa bench: " << w << "\n";
   }
-  std::vector<engine::PrefetchMode> prefetch_modes;  // checked before any packing
-  for (const auto& m : args.prefetch) prefetch_modes.push_back(engine::prefetch_mode_from(m));
-  const std::vector<int> cpus = args.per_cpu ? allowed_cpus() : std::vector<int>{};
-  if (args.per_cpu && cpus.empty()) throw InputError("--per-cpu: this process may run on no CPU");
-  // Several rounds, or pinned entries, compare entries in one summary: all cases stay loaded.
-  // Otherwise one case at a time (its peak RSS is then its own, plus the earlier ones').
-  const bool summary = args.rounds > 1 || args.per_cpu;
-  nlohmann::json all = nlohmann::json::array();
+  for (const auto& m : args.prefetch) prefetch_modes_.push_back(engine::prefetch_mode_from(m));
+  if (args.per_cpu) cpus_ = allowed_cpus();
+  if (args.per_cpu && cpus_.empty()) throw InputError("--per-cpu: this process may run on no CPU");
+}
+
+void BenchRun::print_header() const {
   std::cout << fmt::format(
       "{:<14} {:>7} {:>5} {:>3} {:>4} {:>11} {:>13} {:>11} {:>12} {:>9} | {:>6} {:>6} {:>6} "
       "{:>6} {:>6}{}\n",
       "case", "N", "phi", "thr", "pf", "steps/s", "part-steps/s", "cpu-s/strain", "pair-eval/s",
-      "RSS MiB", "neigh%", "pair%", "reduce%", "integ%", "wait%", summary ? " | round cpu" : "");
-  std::vector<std::unique_ptr<engine::Simulation>> sims(args.cases.size());
-  std::vector<BenchEntry> entries;
-  auto add_entries = [&](std::size_t ci) {
-    std::vector<engine::PrefetchMode> modes = prefetch_modes;
-    if (modes.empty()) modes.push_back(sims[ci]->forces().prefetch());
-    for (int t : args.threads)
-      for (engine::PrefetchMode mode : modes) {
-        if (t == 1 && args.per_cpu) {
-          for (int cpu : cpus) entries.push_back({ci, t, mode, cpu});
-        } else {
-          entries.push_back({ci, t, mode, -1});
-        }
+      "RSS MiB", "neigh%", "pair%", "reduce%", "integ%", "wait%", summary_ ? " | round cpu" : "");
+}
+
+// The entries of case `ci`: each thread count with each prefetch mode; with --per-cpu, a
+// 1-thread entry on each CPU.
+void BenchRun::add_entries(std::size_t ci) {
+  std::vector<engine::PrefetchMode> modes = prefetch_modes_;
+  if (modes.empty()) modes.push_back(sims_[ci]->forces().prefetch());
+  for (int t : args_.threads)
+    for (engine::PrefetchMode mode : modes) {
+      if (t == 1 && args_.per_cpu) {
+        for (int cpu : cpus_) entries_.push_back({ci, t, mode, cpu});
+      } else {
+        entries_.push_back({ci, t, mode, -1});
       }
-  };
-  if (summary) {
-    for (std::size_t ci = 0; ci < args.cases.size(); ++ci) {
-      sims[ci] = load_case(args.cases[ci], args);
+    }
+}
+
+void BenchRun::load_every_case() {
+  for (std::size_t ci = 0; ci < args_.cases.size(); ++ci) {
+    sims_[ci] = load_case(args_.cases[ci], args_);
+    add_entries(ci);
+  }
+  // The OpenMP team is made now, on every CPU, so that pinning the master for a 1-thread
+  // entry later does not pin the other threads with it.
+  if (args_.per_cpu) {
+    omp_set_num_threads(*std::max_element(args_.threads.begin(), args_.threads.end()));
+#pragma omp parallel
+    {}
+  }
+}
+
+void BenchRun::run_round(int round) {
+  std::size_t next = 0;  // the entry this round runs next
+  for (std::size_t ci = 0; ci < args_.cases.size(); ++ci) {
+    // One packing per case (or a checkpoint's state); each entry continues the same run.
+    if (!summary_) {
+      sims_[ci] = load_case(args_.cases[ci], args_);
       add_entries(ci);
     }
-    // The OpenMP team is made now, on every CPU, so that pinning the master for a 1-thread
-    // entry later does not pin the other threads with it.
-    if (args.per_cpu) {
-      omp_set_num_threads(*std::max_element(args.threads.begin(), args.threads.end()));
-#pragma omp parallel
-      {}
-    }
+    for (; next < entries_.size() && entries_[next].case_index == ci; ++next)
+      run_entry(round, ci, entries_[next]);
+    if (!summary_) sims_[ci].reset();
   }
-  std::vector<std::vector<double>> speed(static_cast<std::size_t>(args.rounds));
-  for (int round = 0; round < args.rounds; ++round) {
-    std::size_t next = 0;  // the entry this round runs next
-    for (std::size_t ci = 0; ci < args.cases.size(); ++ci) {
-      // One packing per case (or a checkpoint's state); each entry continues the same run.
-      if (!summary) {
-        sims[ci] = load_case(args.cases[ci], args);
-        add_entries(ci);
-      }
-      engine::Simulation& sim = *sims[ci];
-      const engine::Parameters& p = sim.params();
-      for (; next < entries.size() && entries[next].case_index == ci; ++next) {
-        const BenchEntry& e = entries[next];
-        if (args.per_cpu) pin_master(e.cpu, cpus);
-        sim.set_prefetch(e.mode);
-        auto j = bench_one(args.cases[ci], sim, e.threads, args);
-        const double s = j["seconds"].get<double>();
-        const auto& k = j["kernels"];
-        std::cout << fmt::format(
-            "{:<14} {:>7} {:>5.3f} {:>3} {:>4} {:>11.4g} {:>13.4g} {:>11.4g} {:>12.4g} {:>9.1f} | "
-            "{:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f}{}\n",
-            case_label(args.cases[ci]), p.system.n, p.system.phi, e.threads, p.run.prefetch,
-            j["steps_per_second"].get<double>(), j["particle_steps_per_second"].get<double>(),
-            j["cpu_seconds_per_strain"].get<double>(),
-            j["pair_evaluations_per_second"].get<double>(), j["peak_rss_mib"].get<double>(),
-            100 * k["neighbor"].get<double>() / s, 100 * k["pair"].get<double>() / s,
-            100 * k["reduce"].get<double>() / s, 100 * k["integrate"].get<double>() / s,
-            100 * j["team_wait_share"].get<double>(),
-            summary ? fmt::format(" | {:>5} {:>3}", round + 1,
-                                  e.cpu >= 0 ? std::to_string(e.cpu) : "all")
-                    : "");
-        if (args.per_thread) print_thread_phases(j, j["steps"].get<double>());
-        std::cout.flush();
-        speed[static_cast<std::size_t>(round)].push_back(
-            j["particle_steps_per_second"].get<double>());
-        if (summary) {
-          j["round"] = round + 1;
-          j["cpu"] = e.cpu;                  // where it was pinned (-1: not pinned)
-          j["ran_on_cpu"] = sched_getcpu();  // where the master thread ended
-        }
-        all.push_back(j);
-      }
-      if (!summary) sims[ci].reset();
-    }
+}
+
+void BenchRun::run_entry(int round, std::size_t ci, const BenchEntry& e) {
+  engine::Simulation& sim = *sims_[ci];
+  if (args_.per_cpu) pin_master(e.cpu, cpus_);
+  sim.set_prefetch(e.mode);
+  auto j = bench_one(args_.cases[ci], sim, e.threads, args_);
+  print_line(round, ci, e, j);
+  if (args_.per_thread) print_thread_phases(j, j["steps"].get<double>());
+  std::cout.flush();
+  speed_[static_cast<std::size_t>(round)].push_back(j["particle_steps_per_second"].get<double>());
+  if (summary_) {
+    j["round"] = round + 1;
+    j["cpu"] = e.cpu;                  // where it was pinned (-1: not pinned)
+    j["ran_on_cpu"] = sched_getcpu();  // where the master thread ended
   }
-  if (args.per_cpu) pin_master(-1, cpus);
-  if (summary) print_round_summary(args.cases, sims, entries, speed);
-  if (!args.json.empty()) std::ofstream(args.json) << all.dump(2) << "\n";
+  all_.push_back(j);
+}
+
+void BenchRun::print_line(int round, std::size_t ci, const BenchEntry& e,
+                          const nlohmann::json& j) const {
+  const engine::Parameters& p = sims_[ci]->params();
+  const double s = j["seconds"].get<double>();
+  const auto& k = j["kernels"];
+  std::cout << fmt::format(
+      "{:<14} {:>7} {:>5.3f} {:>3} {:>4} {:>11.4g} {:>13.4g} {:>11.4g} {:>12.4g} {:>9.1f} | "
+      "{:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f}{}\n",
+      case_label(args_.cases[ci]), p.system.n, p.system.phi, e.threads, p.run.prefetch,
+      j["steps_per_second"].get<double>(), j["particle_steps_per_second"].get<double>(),
+      j["cpu_seconds_per_strain"].get<double>(), j["pair_evaluations_per_second"].get<double>(),
+      j["peak_rss_mib"].get<double>(), 100 * k["neighbor"].get<double>() / s,
+      100 * k["pair"].get<double>() / s, 100 * k["reduce"].get<double>() / s,
+      100 * k["integrate"].get<double>() / s, 100 * j["team_wait_share"].get<double>(),
+      summary_
+          ? fmt::format(" | {:>5} {:>3}", round + 1, e.cpu >= 0 ? std::to_string(e.cpu) : "all")
+          : "");
+}
+
+void BenchRun::print_summary() const {
+  std::vector<std::string> labels;
+  std::vector<std::int64_t> sizes;
+  for (std::size_t ci = 0; ci < args_.cases.size(); ++ci) {
+    labels.push_back(case_label(args_.cases[ci]));
+    sizes.push_back(sims_[ci]->params().system.n);
+  }
+  print_round_summary(labels, sizes, entries_, speed_);
+}
+
+int BenchRun::run() {
+  print_header();
+  if (summary_) load_every_case();
+  speed_.assign(static_cast<std::size_t>(args_.rounds), {});
+  for (int round = 0; round < args_.rounds; ++round) run_round(round);
+  if (args_.per_cpu) pin_master(-1, cpus_);
+  if (summary_) print_summary();
+  if (!args_.json.empty()) std::ofstream(args_.json) << all_.dump(2) << "\n";
   return 0;
 }
+
+int run_bench(const BenchArgs& args) { return BenchRun(args).run(); }
 
 }  // namespace
 

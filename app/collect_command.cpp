@@ -81,23 +81,13 @@ std::string plateau_text(const nlohmann::json& v) {
   return it->get<bool>() ? "true" : "false";
 }
 
-}  // namespace
-
-std::string collect_table(const std::string& dir_name, bool by_state) {
-  const fs::path dir = dir_name;
-  const auto manifest = read_manifest(dir);
-  if (!manifest)
-    throw InputError(fmt::format("'{}' is not a sweep directory (no sweep.json)", dir.string()));
-  std::vector<std::string> varied;
-  for (const auto& k : (*manifest)["varied"])
-    if (k.is_string() && k.get<std::string>() != "system.seed") varied.push_back(k);
-
-  // The quantities: the thermo columns' order first, then any other in a summary.
-  std::vector<std::string> quantities;
-  for (const auto& c : engine::thermo_columns())
-    if (c != "strain" && c != "time") quantities.push_back(c);
+// The row of every run of the manifest, reading each run's directory; the steady quantities
+// of the summaries that are not thermo columns are appended to `quantities`.
+std::vector<Row> read_rows(const fs::path& dir, const nlohmann::json& manifest,
+                           const std::vector<std::string>& varied,
+                           std::vector<std::string>& quantities) {
   std::vector<Row> rows;
-  for (const auto& r : (*manifest)["runs"]) {
+  for (const auto& r : manifest["runs"]) {
     Row row;
     row.dir = r["dir"].get<std::string>();
     row.seed = r.value("seed", std::int64_t{0});
@@ -122,49 +112,78 @@ std::string collect_table(const std::string& dir_name, bool by_state) {
     }
     rows.push_back(std::move(row));
   }
-  quantities.push_back("xi");
+  return rows;
+}
 
-  std::string out;
-  // Per run, <q>_plateau says whether <q>_err reached the blocking plateau (docs/model.md,
-  // "Steady-state statistics"); false marks a lower bound. xi has no error bar of its own.
-  auto header = [&](std::vector<std::string> first, bool plateau) {
+// The header line: the columns `first`, then <q>_mean, <q>_err and (per run) <q>_plateau.
+// Per run, <q>_plateau says whether <q>_err reached the blocking plateau (docs/model.md,
+// "Steady-state statistics"); false marks a lower bound. xi has no error bar of its own.
+std::string header_line(std::vector<std::string> first, const std::vector<std::string>& quantities,
+                        bool plateau) {
+  for (const auto& q : quantities) {
+    first.push_back(q + "_mean");
+    first.push_back(q + "_err");
+    if (plateau && q != "xi") first.push_back(q + "_plateau");
+  }
+  std::string line;
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    if (k) line += ',';
+    line += cell(first[k]);
+  }
+  return line + "\n";
+}
+
+// One line per run.
+std::string run_table(const std::vector<Row>& rows, const std::vector<std::string>& varied,
+                      const std::vector<std::string>& quantities) {
+  std::vector<std::string> cols = {"dir"};
+  cols.insert(cols.end(), varied.begin(), varied.end());
+  for (const char* c : {"seed", "status", "exit_code", "strain"}) cols.push_back(c);
+  std::string out = header_line(cols, quantities, true);
+  for (const auto& r : rows) {
+    std::string line = cell(r.dir);
+    for (const auto& v : r.varied) append(line, cell(v));
+    line += fmt::format(",{},{},{},{}", r.seed, cell(run_state_name(r.status.state)),
+                        r.status.exit_code ? std::to_string(*r.status.exit_code) : "NaN",
+                        number(r.status.strain));
     for (const auto& q : quantities) {
-      first.push_back(q + "_mean");
-      first.push_back(q + "_err");
-      if (plateau && q != "xi") first.push_back(q + "_plateau");
-    }
-    std::string line;
-    for (std::size_t k = 0; k < first.size(); ++k) {
-      if (k) line += ',';
-      line += cell(first[k]);
+      const auto it = r.q.find(q);
+      append(line, number(it == r.q.end() ? kNaN : it->second.first));
+      append(line, number(it == r.q.end() ? kNaN : it->second.second));
+      if (q == "xi") continue;
+      const auto p = r.plateau.find(q);
+      append(line, p == r.plateau.end() ? std::string("NaN") : p->second);
     }
     out += line + "\n";
-  };
-  if (!by_state) {
-    std::vector<std::string> cols = {"dir"};
-    cols.insert(cols.end(), varied.begin(), varied.end());
-    for (const char* c : {"seed", "status", "exit_code", "strain"}) cols.push_back(c);
-    header(cols, true);
-    for (const auto& r : rows) {
-      std::string line = cell(r.dir);
-      for (const auto& v : r.varied) append(line, cell(v));
-      line += fmt::format(",{},{},{},{}", r.seed, cell(run_state_name(r.status.state)),
-                          r.status.exit_code ? std::to_string(*r.status.exit_code) : "NaN",
-                          number(r.status.strain));
-      for (const auto& q : quantities) {
-        const auto it = r.q.find(q);
-        append(line, number(it == r.q.end() ? kNaN : it->second.first));
-        append(line, number(it == r.q.end() ? kNaN : it->second.second));
-        if (q == "xi") continue;
-        const auto p = r.plateau.find(q);
-        append(line, p == r.plateau.end() ? std::string("NaN") : p->second);
-      }
-      out += line + "\n";
-    }
-    return out;
   }
+  return out;
+}
 
-  // By state point: groups in the order of their first run.
+// The mean of quantity `q` over the done runs `done` that have a value, and its standard error:
+// mean = sum x / n; err = sqrt(sum (x - mean)^2 / (n - 1)) / sqrt(n) (NaN below two values).
+std::pair<double, double> seed_mean_err(const std::vector<const Row*>& done, const std::string& q) {
+  std::vector<double> x;
+  for (const Row* r : done)
+    if (auto it = r->q.find(q); it != r->q.end() && std::isfinite(it->second.first))
+      x.push_back(it->second.first);
+  double mean = kNaN, err = kNaN;
+  if (!x.empty()) {
+    mean = 0.0;
+    for (const double v : x) mean += v;
+    mean /= static_cast<double>(x.size());
+  }
+  if (x.size() >= 2) {
+    double ss = 0.0;
+    for (const double v : x) ss += (v - mean) * (v - mean);
+    const double n = static_cast<double>(x.size());
+    err = std::sqrt(ss / (n - 1.0)) / std::sqrt(n);
+  }
+  return {mean, err};
+}
+
+// One line per state point, in the order of their first run.
+std::string state_table(const std::vector<Row>& rows, const std::vector<std::string>& varied,
+                        const std::vector<std::string>& quantities) {
   std::vector<std::vector<const Row*>> groups;
   std::map<std::vector<std::string>, std::size_t> index;
   for (const auto& r : rows) {
@@ -175,7 +194,7 @@ std::string collect_table(const std::string& dir_name, bool by_state) {
   std::vector<std::string> cols = varied;
   cols.push_back("runs");
   cols.push_back("seeds");
-  header(cols, false);
+  std::string out = header_line(cols, quantities, false);
   for (const auto& g : groups) {
     std::vector<const Row*> done;
     for (const Row* r : g)
@@ -187,30 +206,32 @@ std::string collect_table(const std::string& dir_name, bool by_state) {
     }
     line += fmt::format("{}{},{}", varied.empty() ? "" : ",", g.size(), done.size());
     for (const auto& q : quantities) {
-      // mean = sum x / n; err = sqrt(sum (x - mean)^2 / (n - 1)) / sqrt(n), over the seeds
-      // with a value.
-      std::vector<double> x;
-      for (const Row* r : done)
-        if (auto it = r->q.find(q); it != r->q.end() && std::isfinite(it->second.first))
-          x.push_back(it->second.first);
-      double mean = kNaN, err = kNaN;
-      if (!x.empty()) {
-        mean = 0.0;
-        for (const double v : x) mean += v;
-        mean /= static_cast<double>(x.size());
-      }
-      if (x.size() >= 2) {
-        double ss = 0.0;
-        for (const double v : x) ss += (v - mean) * (v - mean);
-        const double n = static_cast<double>(x.size());
-        err = std::sqrt(ss / (n - 1.0)) / std::sqrt(n);
-      }
+      const auto [mean, err] = seed_mean_err(done, q);
       append(line, number(mean));
       append(line, number(err));
     }
     out += line + "\n";
   }
   return out;
+}
+
+}  // namespace
+
+std::string collect_table(const std::string& dir_name, bool by_state) {
+  const fs::path dir = dir_name;
+  const auto manifest = read_manifest(dir);
+  if (!manifest)
+    throw InputError(fmt::format("'{}' is not a sweep directory (no sweep.json)", dir.string()));
+  std::vector<std::string> varied;
+  for (const auto& k : (*manifest)["varied"])
+    if (k.is_string() && k.get<std::string>() != "system.seed") varied.push_back(k);
+  // The quantities: the thermo columns' order first, then any other in a summary.
+  std::vector<std::string> quantities;
+  for (const auto& c : engine::thermo_columns())
+    if (c != "strain" && c != "time") quantities.push_back(c);
+  const std::vector<Row> rows = read_rows(dir, *manifest, varied, quantities);
+  quantities.push_back("xi");
+  return by_state ? state_table(rows, varied, quantities) : run_table(rows, varied, quantities);
 }
 
 int collect_command(const CollectArgs& a) {

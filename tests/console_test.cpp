@@ -168,7 +168,7 @@ TEST(Console, TheReadmeSynopsesListEveryOptionOfEachSubcommand) {
 }
 
 // `bench --per-cpu`: its ratio is to the mean of the pinned 1-thread entries
-// (app/bench_command.hpp, bench_ratios), in the help and in the README alike.
+// (app/bench_summary.hpp, bench_ratios), in the help and in the README alike.
 TEST(Console, BenchPerCpuHelpAndReadmeSayTheRatioIsToTheMean) {
   const auto help = run_densa("bench --help");
   const auto at = help.output.find("--per-cpu");

@@ -41,6 +41,29 @@ bool expect_reach_and_distance(const Batch& b, std::size_t q, double d2,
   return true;
 }
 
+// The gap h / a' of a random pair of constants c: overlapping, at the floor, in the gap, at the
+// cutoff, beyond it; -1 stands for "just inside the reach".
+double random_gap(std::mt19937_64& rng, const engine::PairConstants& c) {
+  std::uniform_int_distribution<int> pick_where(0, 6);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  switch (pick_where(rng)) {
+    case 0:
+      return -0.02 * unit(rng);
+    case 1:
+      return 1e-3 * unit(rng);
+    case 2:
+      return 1e-3 + 0.499 * unit(rng);
+    case 3:
+      return c.lub_gap_floor / c.a_min;
+    case 4:
+      return 0.5;
+    case 5:
+      return 0.5 + 0.5 * unit(rng);
+    default:
+      return -1.0;
+  }
+}
+
 TEST(PairKernelsBatch, RegimesAreTheOnePairKernelsBitForBitForEveryBatchLength) {
   const engine::LubricationModel m{0.1, 0.5, 1e-3};
   engine::PairConstants table[4];
@@ -57,8 +80,7 @@ TEST(PairKernelsBatch, RegimesAreTheOnePairKernelsBitForBitForEveryBatchLength) 
     c.lub_gap_floor = std::sqrt(d2_at_floor[k]) - c.radius_sum;
   }
   std::mt19937_64 rng(41);
-  std::uniform_int_distribution<int> pick_class(0, 3), pick_where(0, 6);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> pick_class(0, 3);
   int seen[4] = {0, 0, 0, 0},
       exactly_at_floor = 0;  // out of range, then by LubricationRegime: none, floor, gap
   for (std::size_t m_pairs = 0; m_pairs <= kBatch; ++m_pairs) {
@@ -67,32 +89,7 @@ TEST(PairKernelsBatch, RegimesAreTheOnePairKernelsBitForBitForEveryBatchLength) 
       for (std::size_t q = 0; q < m_pairs; ++q) {
         b.cls[q] = pick_class(rng);
         const engine::PairConstants& c = table[b.cls[q]];
-        // The gap h / a' of the pair: overlapping, at the floor, in the gap, at the cutoff,
-        // beyond it.
-        double h = 0.0;
-        switch (pick_where(rng)) {
-          case 0:
-            h = -0.02 * unit(rng);
-            break;
-          case 1:
-            h = 1e-3 * unit(rng);
-            break;
-          case 2:
-            h = 1e-3 + 0.499 * unit(rng);
-            break;
-          case 3:
-            h = c.lub_gap_floor / c.a_min;
-            break;
-          case 4:
-            h = 0.5;
-            break;
-          case 5:
-            h = 0.5 + 0.5 * unit(rng);
-            break;
-          default:
-            h = -1.0;
-            break;  // just inside the reach
-        }
+        const double h = random_gap(rng, c);
         const double dist = c.radius_sum + h * c.a_min;
         b.d2[q] = h == -1.0 ? std::nextafter(c.reach2, 0.0) : dist * dist;
         if (h == c.lub_gap_floor / c.a_min) b.d2[q] = d2_at_floor[b.cls[q]];

@@ -49,6 +49,8 @@ struct ReferencePass {
 
 // The forces and torques on every particle of `s` in a Lees–Edwards box of side L at time t
 // (offset = rate t L mod L), with the springs `before` (the pass updates them over dt).
+// One function on purpose (144 lines): it reads top to bottom as docs/model.md's formulas, with no
+// steps of its own that could come to mirror the engine's.
 inline ReferencePass reference_force_pass(const engine::Parameters& p,
                                           const engine::ParticleStore& s, double L, double t,
                                           double dt, const Springs& before,

@@ -1,4 +1,4 @@
-// Fuzz target: the checkpoint loader (io/checkpoint.cpp) and the first step of a resumed run.
+// Fuzz target: the checkpoint loader (io/checkpoint_read.cpp) and the first step of a resumed run.
 //
 // Input: one flag byte, then the file. If bit 0 of the flag is set, the harness repairs the
 // header first (payload size, FNV-1a checksum and, when the embedded config parses, the physics

@@ -19,6 +19,9 @@
 // checkpoint intact. A run keeps two (LAMMPS's alternating restart files): the newest,
 // checkpoint.bin, and the one before, checkpoint.prev.bin, renamed so only once the new one is
 // complete on disk.
+// Written by io/checkpoint_write.cpp, read by io/checkpoint_read.cpp (the checks of what is read:
+// io/checkpoint_validation), both through io/checkpoint_format; a run directory's two
+// checkpoints: io/run_checkpoint.cpp.
 #pragma once
 
 #include <cstdint>

@@ -1,10 +1,10 @@
 // A checkpoint of format version 2 (tests/data/checkpoint_format2_active_n30.bin, written by
 // `densa run tests/data/checkpoint_format2_active_n30.toml --threads 1` with the format 2 writer)
 // is read and its run goes on. Its header holds the physics hash of the config it was written with
-// (io/checkpoint.cpp): a physics key added to io/config.cpp changes the hash of that config, and
-// checkpoint_physics_hash must leave the key out for the files written before it, or every run
-// written before stops resuming ("config hash mismatch"). The format 1 file is read by
-// tests/unwrapped_positions_test.cpp.
+// (io/checkpoint_format.cpp): a physics key added to io/config_key_table.cpp changes the hash of
+// that config, and checkpoint_physics_hash must leave the key out for the files written before it,
+// or every run written before stops resuming ("config hash mismatch"). The format 1 file is read
+// by tests/unwrapped_positions_test.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>

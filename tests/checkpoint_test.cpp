@@ -68,7 +68,7 @@ TEST(Checkpoint, RunOf2nStepsEqualsNPlusCheckpointPlusResumePlusN) {
   }
 }
 
-// Checkpoints are streamed in 1 MiB chunks (io/checkpoint.cpp): a checkpoint of several
+// Checkpoints are streamed in 1 MiB chunks (io/checkpoint_format.hpp): a checkpoint of several
 // chunks round-trips every field; a flipped byte in a later chunk and a missing last byte are
 // refused.
 TEST(Checkpoint, ACheckpointOfSeveralChunksRoundTripsAndIsChecked) {

@@ -7,21 +7,14 @@
 namespace densa::io {
 
 namespace {
-Vec3d arr(const engine::Vec3& v) { return {v.x, v.y, v.z}; }
-}  // namespace
 
-Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
-  Frame f;
-  f.time = sim.time();
-  f.strain = sim.strain();
-  f.box = {sim.box().length(), sim.box().offset()};
+Vec3d arr(const engine::Vec3& v) { return {v.x, v.y, v.z}; }
+
+// Each particle's fields in the store's order; its active direction is zero for a passive
+// particle or while the activity is off. The coordination numbers start at zero (add_pairs).
+void add_particles(const engine::Simulation& sim, ParticleFrame& out) {
   const auto& p = sim.particles();
   const std::size_t n = p.size();
-  const auto& pairs = sim.pairs();
-  const auto& pf = sim.forces().pair_forces();
-  pf.require_detail();
-
-  ParticleFrame& out = f.particles;
   out.position.resize(n);
   out.velocity.resize(n);
   out.nonaffine_velocity.resize(n);
@@ -57,8 +50,15 @@ Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
     out.type[i] = p.type[i];
     out.active[i] = p.active[i];
   }
+}
 
-  ContactFrame& c = f.contacts;
+// The pairs in contact (and, with `include_lubrication`, those in lubrication only) in the
+// pair list's order, each contact counted in both particles' coordination.
+void add_pairs(const engine::Simulation& sim, bool include_lubrication, ParticleFrame& particles,
+               ContactFrame& c) {
+  const auto& p = sim.particles();
+  const auto& pairs = sim.pairs();
+  const auto& pf = sim.forces().pair_forces();
   const engine::ContactModel& contact_model = sim.forces().contact_model();
   for (std::size_t k = 0; k < pairs.size() && k < pf.state.size(); ++k) {
     const std::uint8_t state = pf.state[k];
@@ -66,8 +66,8 @@ Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
     if (!contact && !(include_lubrication && state == engine::kPairLubrication)) continue;
     const auto i = pairs.first()[k], j = pairs.second()[k];
     if (contact) {
-      ++out.coordination[i];
-      ++out.coordination[j];
+      ++particles.coordination[i];
+      ++particles.coordination[j];
     }
     const engine::Vec3 r = sim.box().minimum_image(p.position[i], p.position[j]).r;
     c.position_i.push_back(arr(p.position[i]));
@@ -92,6 +92,18 @@ Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
     c.i.push_back(p.id[i]);
     c.j.push_back(p.id[j]);
   }
+}
+
+}  // namespace
+
+Frame make_frame(const engine::Simulation& sim, bool include_lubrication) {
+  Frame f;
+  f.time = sim.time();
+  f.strain = sim.strain();
+  f.box = {sim.box().length(), sim.box().offset()};
+  sim.forces().pair_forces().require_detail();
+  add_particles(sim, f.particles);
+  add_pairs(sim, include_lubrication, f.particles, f.contacts);
   return f;
 }
 

@@ -99,33 +99,35 @@ nlohmann::json steady_entry(const engine::SteadyAverage& a, const SteadyWindow& 
           {"window", w.span ? nlohmann::json::array({w.span->first, w.span->second})
                             : nlohmann::json(nullptr)}};
 }
-}  // namespace
-
-nlohmann::json make_summary(const engine::Parameters& p,
-                            const std::vector<engine::ThermoSample>& rows,
-                            const engine::VelocityCorrelation& corr, const RunTimings& t,
-                            const std::string& status) {
-  nlohmann::json j;
-  j["version"] = DENSA_VERSION;
-  j["status"] = status;
-  std::vector<std::string> warnings;
-  const SteadyWindow w = steady_window(p, rows);
-  const int min_blocks = static_cast<int>(p.analysis.blocks);
-  const auto& cols = engine::thermo_columns();
-  nlohmann::json steady = nlohmann::json::object();
+// The steady mean and error of each thermo column but the clock, and the columns whose blocking
+// error reached no plateau or that have undefined (NaN) rows.
+struct SteadyColumns {
+  nlohmann::json entries = nlohmann::json::object();
   std::vector<std::string> no_plateau, undefined;
+};
+
+SteadyColumns steady_columns(const std::vector<engine::ThermoSample>& rows, const SteadyWindow& w,
+                             int min_blocks) {
+  SteadyColumns s;
+  const auto& cols = engine::thermo_columns();
   for (std::size_t c = 0; c < cols.size(); ++c) {
     if (cols[c] == "strain" || cols[c] == "time" || cols[c] == "step") continue;  // the clock
     std::vector<double> x;
     x.reserve(w.rows.size());
     for (std::size_t r : w.rows) x.push_back(engine::thermo_value(rows[r], c));
     const auto a = engine::steady_average(x, min_blocks);
-    steady[cols[c]] = steady_entry(a, w);
-    if (a.error.err && !a.error.plateau) no_plateau.push_back(cols[c]);
+    s.entries[cols[c]] = steady_entry(a, w);
+    if (a.error.err && !a.error.plateau) s.no_plateau.push_back(cols[c]);
     if (a.undefined > 0)
-      undefined.push_back(fmt::format("{} ({} of {})", cols[c], a.undefined, x.size()));
+      s.undefined.push_back(fmt::format("{} ({} of {})", cols[c], a.undefined, x.size()));
   }
-  j["steady"] = steady;
+  return s;
+}
+
+// The warnings about the steady window and its averages.
+void add_steady_warnings(const engine::Parameters& p, const std::vector<engine::ThermoSample>& rows,
+                         const SteadyWindow& w, int min_blocks, const SteadyColumns& s,
+                         std::vector<std::string>& warnings) {
   if (!w.span) {
     warnings.push_back(fmt::format(
         "no thermo row in the steady window ({} >= {:.6g}; the run ends at {:.6g}): no "
@@ -138,21 +140,25 @@ nlohmann::json make_summary(const engine::Parameters& p,
         "{}: no error bars",
         w.span->first, w.span->second, w.rows.size(), min_blocks));
   }
-  if (!no_plateau.empty())
+  if (!s.no_plateau.empty())
     warnings.push_back(fmt::format(
         "the blocking error reached no plateau for {}: the steady window is too short for their "
         "correlation and their err is a lower bound (run longer, or compare independent seeds)",
-        fmt::join(no_plateau, ", ")));
-  if (!undefined.empty())
+        fmt::join(s.no_plateau, ", ")));
+  if (!s.undefined.empty())
     warnings.push_back(fmt::format("undefined (NaN) rows left out of the averages: {}",
-                                   fmt::join(undefined, ", ")));
-  j["config"] = config_to_json(p);
-  j["effective_temperature"] = {{"Fa2_tau", p.active.force * p.active.force * p.active.persistence},
-                                {"Fa4_tau", std::pow(p.active.force, 4) * p.active.persistence}};
+                                   fmt::join(s.undefined, ", ")));
+}
+
+// c(r)'s entry: its samples, the correlation length xi fitted from r = 2 a_s, its file; with a
+// warning when either is missing.
+nlohmann::json velocity_correlation_entry(const engine::Parameters& p,
+                                          const engine::VelocityCorrelation& corr,
+                                          std::vector<std::string>& warnings) {
   const double a_s = std::min(p.system.radius_small, p.system.radius_large);
   const std::optional<double> xi =
       corr.samples() > 0 ? corr.fit_length(2.0 * a_s) : std::optional<double>{};
-  j["velocity_correlation"] = {
+  nlohmann::json entry = {
       {"samples", corr.samples()},
       {"xi", or_null(xi)},
       {"file", corr.samples() > 0 ? nlohmann::json("velocity_correlation.csv") : nullptr}};
@@ -165,11 +171,15 @@ nlohmann::json make_summary(const engine::Parameters& p,
         "xi is null: c(r) from r = 2 a_s = {:.3g} gives fewer than 3 bins above 5 % of its first "
         "value for the exponential fit",
         2.0 * a_s));
-  j["warnings"] = warnings;
+  return entry;
+}
+
+// The timings of every process that stepped the run, with this one's team and balance.
+nlohmann::json timings_entry(const RunTimings& t) {
   const TimingTotals all = t.totals();
   const auto& k = all.kernels;
   const double seconds = all.loop_seconds;
-  j["timings"] = {
+  return {
       {"processes", all.processes},
       {"steps", all.steps},
       {"loop_seconds", seconds},
@@ -193,6 +203,29 @@ nlohmann::json make_summary(const engine::Parameters& p,
         {"integrate", k.integrate},
         {"output", k.output},
         {"other", std::max(0.0, seconds - k.total())}}}};
+}
+
+}  // namespace
+
+nlohmann::json make_summary(const engine::Parameters& p,
+                            const std::vector<engine::ThermoSample>& rows,
+                            const engine::VelocityCorrelation& corr, const RunTimings& t,
+                            const std::string& status) {
+  nlohmann::json j;
+  j["version"] = DENSA_VERSION;
+  j["status"] = status;
+  std::vector<std::string> warnings;
+  const SteadyWindow w = steady_window(p, rows);
+  const int min_blocks = static_cast<int>(p.analysis.blocks);
+  const SteadyColumns steady = steady_columns(rows, w, min_blocks);
+  j["steady"] = steady.entries;
+  add_steady_warnings(p, rows, w, min_blocks, steady, warnings);
+  j["config"] = config_to_json(p);
+  j["effective_temperature"] = {{"Fa2_tau", p.active.force * p.active.force * p.active.persistence},
+                                {"Fa4_tau", std::pow(p.active.force, 4) * p.active.persistence}};
+  j["velocity_correlation"] = velocity_correlation_entry(p, corr, warnings);
+  j["warnings"] = warnings;
+  j["timings"] = timings_entry(t);
   return j;
 }
 

@@ -10,6 +10,7 @@
 
 # --- densa_render_gl ---------------------------------------------------------------------------
 add_library(densa_render_gl SHARED
+  camera_placement.cpp
   colormap.cpp
   glx_shim.cpp
   gl_binding_check.cpp

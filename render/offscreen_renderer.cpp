@@ -3,13 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <numbers>
 #include <stdexcept>
 
 #include <fmt/core.h>
 #include <vtkActor.h>
 #include <vtkCallbackCommand.h>
-#include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCommand.h>
@@ -32,6 +30,7 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
 
+#include "render/camera_placement.hpp"
 #include "render/colormap.hpp"
 #include "render/gl_binding_check.hpp"
 #include "render/osmesa_context.hpp"
@@ -68,7 +67,13 @@ struct OffscreenRenderer::Impl {
   void update_chains(const ForceChainScene& scene, const RenderOptions& options, double length);
   void update_spheres(const ForceChainScene& scene, const RenderOptions& options, double length);
   void update_box(const ForceChainScene& scene);
-  void update_camera(const ForceChainScene& scene, const RenderOptions& options, double length);
+
+  // The constructor's steps, in order.
+  void attach_window(int width, int height);
+  void set_up_chains();
+  void set_up_spheres();
+  void set_up_box();
+  void set_up_readback();
 
   OsmesaContext context;  // first: destroyed last
   vtkNew<vtkCallbackCommand> make_current;
@@ -97,6 +102,14 @@ struct OffscreenRenderer::Impl {
 };
 
 OffscreenRenderer::Impl::Impl(int width, int height) : context(width, height) {
+  attach_window(width, height);
+  set_up_chains();
+  set_up_spheres();
+  set_up_box();
+  set_up_readback();
+}
+
+void OffscreenRenderer::Impl::attach_window(int width, int height) {
   // The window draws into the OSMesa context: VTK asks through these two events whether the
   // context is current and to make it so.
   make_current->SetClientData(&context);
@@ -125,7 +138,9 @@ OffscreenRenderer::Impl::Impl(int width, int height) : context(width, height) {
   renderer->SetBackground(1.0, 1.0, 1.0);
   renderer->SetBackgroundAlpha(1.0);
   renderer->UseFXAAOn();
+}
 
+void OffscreenRenderer::Impl::set_up_chains() {
   // Force chains: flat (unlit) tubes coloured by |F_c| through a clamped lookup table.
   lut->SetNumberOfTableValues(colormap_size);
   lut->SetTableRange(0.0, 0.5);
@@ -147,7 +162,9 @@ OffscreenRenderer::Impl::Impl(int width, int height) : context(width, height) {
   chain_actor->SetMapper(chain_mapper);
   chain_actor->GetProperty()->LightingOff();
   renderer->AddActor(chain_actor);
+}
 
+void OffscreenRenderer::Impl::set_up_spheres() {
   // Spheres: impostors (a quad per vertex cell), radius from a float point array.
   sphere_mapper->SetInputData(sphere_data);
   sphere_mapper->SetScaleArray("radius");
@@ -160,7 +177,9 @@ OffscreenRenderer::Impl::Impl(int width, int height) : context(width, height) {
   sphere_actor->GetProperty()->SetDiffuse(0.7);
   sphere_actor->GetProperty()->SetSpecular(0.1);
   renderer->AddActor(sphere_actor);
+}
 
+void OffscreenRenderer::Impl::set_up_box() {
   // The sheared cell: 12 black edges.
   box_mapper->SetInputData(box_data);
   box_mapper->ScalarVisibilityOff();
@@ -169,7 +188,9 @@ OffscreenRenderer::Impl::Impl(int width, int height) : context(width, height) {
   box_actor->GetProperty()->LightingOff();
   box_actor->GetProperty()->SetLineWidth(2.0);
   renderer->AddActor(box_actor);
+}
 
+void OffscreenRenderer::Impl::set_up_readback() {
   // Read-back of what was just drawn (no second render), PNG with fast compression.
   grab->SetInput(window);
   grab->SetInputBufferTypeToRGB();
@@ -283,47 +304,6 @@ void OffscreenRenderer::Impl::update_box(const ForceChainScene& scene) {
   box_actor->SetVisibility(true);
 }
 
-void OffscreenRenderer::Impl::update_camera(const ForceChainScene& scene,
-                                            const RenderOptions& options, double length) {
-  const double offset = scene.box_length > 0.0 ? scene.box_offset : 0.0;
-  const double x_min = std::min(0.0, offset), x_max = length + std::max(0.0, offset);
-  const double aspect = static_cast<double>(context.width()) / context.height();
-  vtkCamera* camera = renderer->GetActiveCamera();
-  camera->SetViewUp(0.0, 1.0, 0.0);
-  if (options.view == RenderOptions::View::xy) {
-    // The cell fills [0.04, 0.84] x [0.05, 0.90] of the picture at most, leaving room for the
-    // title above and the colour bar on the right.
-    constexpr double fit_x = 0.80, fit_y = 0.85, centre_x = 0.44, centre_y = 0.475;
-    const double wx = x_max - x_min, wy = length;
-    const double s = std::max(wx / (fit_x * 2.0 * aspect), wy / (fit_y * 2.0));
-    const double fx = 0.5 * (x_min + x_max) + (0.5 - centre_x) * 2.0 * s * aspect;
-    const double fy = 0.5 * length + (0.5 - centre_y) * 2.0 * s;
-    camera->ParallelProjectionOn();
-    camera->SetParallelScale(s);
-    camera->SetFocalPoint(fx, fy, 0.5 * length);
-    camera->SetPosition(fx, fy, 0.5 * length + 4.0 * length);
-    camera->SetWindowCenter(0.0, 0.0);
-  } else {
-    // Oblique perspective: from the front-right-top, the whole cell inside the view cone.
-    constexpr double view_angle = 30.0;
-    const double c[3] = {0.5 * (x_min + x_max), 0.5 * length, 0.5 * length};
-    const double d[3] = {0.55, 0.45, 0.70};
-    const double dn = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    const double half_diagonal =
-        0.5 * std::sqrt((x_max - x_min) * (x_max - x_min) + 2.0 * length * length);
-    const double distance = half_diagonal / std::sin(0.5 * view_angle * std::numbers::pi / 180.0);
-    camera->ParallelProjectionOff();
-    camera->SetViewAngle(view_angle);
-    camera->SetFocalPoint(c);
-    camera->SetPosition(c[0] + distance * d[0] / dn, c[1] + distance * d[1] / dn,
-                        c[2] + distance * d[2] / dn);
-    camera->SetWindowCenter(0.12, 0.0);  // shift the cell left of the colour bar
-  }
-  camera->OrthogonalizeViewUp();
-  renderer->ResetCameraClippingRange(x_min - length, x_max + length, -length, 2.0 * length, -length,
-                                     2.0 * length);
-}
-
 void OffscreenRenderer::Impl::draw(const ForceChainScene& scene, const RenderOptions& options) {
   if (options.width <= 0 || options.height <= 0) {
     throw std::runtime_error(fmt::format("bad image size {}x{}", options.width, options.height));
@@ -338,7 +318,8 @@ void OffscreenRenderer::Impl::draw(const ForceChainScene& scene, const RenderOpt
   update_spheres(scene, options, length);
   update_box(scene);
   overlay.update(scene, options, context.height());
-  update_camera(scene, options, length);
+  place_camera(*renderer, scene, options, length,
+               static_cast<double>(context.width()) / context.height());
   window->Render();
   grab->Modified();
   grab->Update();

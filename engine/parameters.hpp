@@ -1,6 +1,6 @@
 // Every model and run parameter, with its default (docs/model.md gives each in brackets, README
-// "Configuration" lists every key). io/config.cpp maps the TOML keys onto these fields one to one
-// (section.key -> Parameters::section.key).
+// "Configuration" lists every key). io/config_key_table.cpp maps the TOML keys onto these fields
+// one to one (section.key -> Parameters::section.key).
 #pragma once
 
 #include <cstdint>

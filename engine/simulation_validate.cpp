@@ -133,7 +133,8 @@ void validate_run(const Parameters& p) {
         fmt::format("shear.strain = {} takes {:.3g} steps (at most 1e12)", p.shear.strain, steps));
   // The run-and-tumble index floor((t - t_on) / tau_p + phase) is an int64
   // (engine/physics/activity.hpp): the run, from t = 0 to its end, may not lie 2^52 persistence
-  // times from the activity's start (io/checkpoint.cpp checks a restored clock the same way).
+  // times from the activity's start (io/checkpoint_validation.cpp checks a restored clock the same
+  // way).
   if (p.active.fraction > 0.0) {
     const Activity activity(p.active, 0, p.shear.rate);
     const double end = steps * dt;

@@ -17,8 +17,8 @@ double box_length_for(const SystemParams& s) {
   const auto n_small =
       static_cast<double>(std::llround(s.fraction_small * static_cast<double>(s.n)));
   const double n_large = static_cast<double>(s.n) - n_small;
-  const double vs = 4.0 / 3.0 * M_PI * std::pow(s.radius_small, 3);
-  const double vl = 4.0 / 3.0 * M_PI * std::pow(s.radius_large, 3);
+  const double vs = kSphereVolumeFactor * std::pow(s.radius_small, 3);
+  const double vl = kSphereVolumeFactor * std::pow(s.radius_large, 3);
   return std::cbrt((n_small * vs + n_large * vl) / s.phi);
 }
 

@@ -15,8 +15,11 @@ namespace densa::engine {
 // A sphere's mass m = 4/3 pi rho a^3 and moment of inertia I = 2/5 m a^2
 // (docs/model.md, "Particles and flow"): what the packing gives every particle and what a
 // checkpoint's masses are checked against.
+// V = (4 pi / 3) a^3: the factor, for the masses here and the box volume of
+// engine/state/packing.cpp.
+constexpr double kSphereVolumeFactor = 4.0 / 3.0 * M_PI;
 inline double sphere_mass(double density, double a) {
-  return 4.0 / 3.0 * M_PI * density * a * a * a;
+  return kSphereVolumeFactor * density * a * a * a;
 }
 inline double sphere_inertia(double mass, double a) { return 0.4 * mass * a * a; }
 

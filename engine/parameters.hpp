@@ -34,6 +34,14 @@ struct LubricationParams {
   double h_min = 1e-3;  // regularisation gap, in units of a'
 };
 
+// The double-layer repulsion (docs/model.md, "Forces"; engine/physics/repulsion.hpp): off while
+// force = 0.
+struct RepulsionParams {
+  double force = 0.0;    // F_R0
+  double length = 0.02;  // Debye length lambda, in the units of the radii
+  double cutoff = 7.0;   // range h_R, in units of lambda
+};
+
 struct ShearParams {
   double rate = 1e-3;
   double strain = 5.0;  // total strain of the run
@@ -84,6 +92,7 @@ struct Parameters {
   FluidParams fluid;
   ContactParams contact;
   LubricationParams lubrication;
+  RepulsionParams repulsion;
   ShearParams shear;
   ActiveParams active;
   RunParams run;

@@ -13,10 +13,23 @@
 #include "engine/parallel/prefetch.hpp"
 #include "engine/physics/drag.hpp"
 #include "engine/physics/drift_kernel.hpp"
+#include "engine/physics/repulsion.hpp"
 #include "engine/state/packing.hpp"
 #include "engine/state/time_step.hpp"
 
 namespace densa::engine {
+
+namespace {
+
+// The pair list's reach: lubrication's h_cut a' (when on) or the repulsion's h_R (when on),
+// and the skin.
+PairCutoff pair_cutoff(const Parameters& p) {
+  return PairCutoff{p.lubrication.enabled ? p.lubrication.h_cut : 0.0,
+                    p.run.skin * std::min(p.system.radius_small, p.system.radius_large),
+                    repulsion_reach(repulsion_model(p))};
+}
+
+}  // namespace
 
 Simulation::Simulation(const Parameters& p) : params_(p) {
   validate(p);
@@ -33,8 +46,7 @@ Simulation::Simulation(const Parameters& p) : params_(p) {
     particles_.active[i] = active[static_cast<std::size_t>(particles_.id[i])];
   dt_ = p.run.dt > 0.0 ? p.run.dt : default_time_step(p);
   forces_ = ForceCompute(p);
-  cutoff_ = PairCutoff{p.lubrication.enabled ? p.lubrication.h_cut : 0.0,
-                       p.run.skin * std::min(p.system.radius_small, p.system.radius_large)};
+  cutoff_ = pair_cutoff(p);
   max_radius_ = std::max(p.system.radius_small, p.system.radius_large);
   refresh();
 }
@@ -52,8 +64,7 @@ Simulation::Simulation(const Parameters& p, ParticleStore particles, double box_
     particles_.nonaffine_before_build.assign(n, Vec3{});
   dt_ = p.run.dt > 0.0 ? p.run.dt : default_time_step(p);
   forces_ = ForceCompute(p);
-  cutoff_ = PairCutoff{p.lubrication.enabled ? p.lubrication.h_cut : 0.0,
-                       p.run.skin * std::min(p.system.radius_small, p.system.radius_large)};
+  cutoff_ = pair_cutoff(p);
   max_radius_ = 0.0;
   for (double a : particles_.radius) max_radius_ = std::max(max_radius_, a);
 }

@@ -7,6 +7,7 @@
 #include "engine/errors.hpp"
 #include "engine/parallel/prefetch.hpp"
 #include "engine/physics/drag.hpp"
+#include "engine/physics/repulsion.hpp"
 #include "engine/simulation.hpp"
 #include "engine/state/packing.hpp"
 #include "engine/state/time_step.hpp"
@@ -65,6 +66,9 @@ void validate_forces(const Parameters& p) {
         fmt::format("lubrication.h_min must be smaller than lubrication.h_cut (got "
                     "{} and {})",
                     p.lubrication.h_min, p.lubrication.h_cut));
+  non_negative(p.repulsion.force, "repulsion.force");
+  positive(p.repulsion.length, "repulsion.length");
+  positive(p.repulsion.cutoff, "repulsion.cutoff");
 }
 
 // The shear, the activity and the run's own keys.
@@ -102,12 +106,15 @@ void validate_run(const Parameters& p) {
     if (p.run.dt > limit)
       throw InputError(fmt::format(
           "run.dt = {} is beyond the stability limit {:.3g} for these parameters (contact, "
-          "lubrication and drag time scales); pass run.force = true (or --force) to run anyway",
+          "lubrication, drag and repulsion time scales); pass run.force = true (or --force) to run "
+          "anyway",
           p.run.dt, limit));
   }
   const double L = box_length_for(p.system);
   const double a_max = std::max(p.system.radius_small, p.system.radius_large);
-  const double reach = 2 * a_max + p.lubrication.h_cut * a_max + p.run.skin;
+  const double reach = 2 * a_max +
+                       std::max(p.lubrication.h_cut * a_max, repulsion_reach(repulsion_model(p))) +
+                       p.run.skin;
   if (2.0 * reach >= L)
     throw InputError(fmt::format(
         "system.n = {} is too small: the box side {:.3g} must exceed twice the interaction "

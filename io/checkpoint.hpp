@@ -6,10 +6,12 @@
 // the config as run. The random streams are counter-based (engine/physics/counter_rng.hpp): their
 // whole state is the seed (in the config) and the clock.
 //
-// Format version 2. A version 1 file (no unwrapping, no clocks, no active.clock or
-// active.zero_net_force keys) is read too: its run continues bitwise, its unwrapped positions
-// and non-affine displacements count from the resume, and its clocks start afresh (a run's
-// swim-stress origin is where the particle was at the resume until its next tumble).
+// Format version 3: the layout of version 2, with the repulsion.* keys in the physics hash. A
+// version 2 file (written before those keys) is read as one without the repulsion. A version 1 file
+// (no unwrapping, no clocks, no active.clock or active.zero_net_force keys) is read too: its run
+// continues bitwise, its unwrapped positions and non-affine displacements count from the resume,
+// and its clocks start afresh (a run's swim-stress origin is where the particle was at the resume
+// until its next tumble).
 //
 // Layout: header {magic "DENSACKP", u32 format version, u32 endianness mark 0x01020304,
 // u64 physics hash, u64 payload bytes, u64 FNV-1a of the payload} then the payload. Format 2
@@ -36,7 +38,7 @@
 
 namespace densa::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 // One c(r) sample and the strain it was taken at.
 struct CorrelationSample {

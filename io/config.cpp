@@ -291,7 +291,9 @@ std::uint64_t physics_hash(const Parameters& p, const std::vector<std::string>& 
   j["analysis"].erase("steady_start");
   for (const std::string& key : leave_out) {
     const auto dot = key.find('.');
-    j[key.substr(0, dot)].erase(key.substr(dot + 1));
+    const std::string section = key.substr(0, dot);
+    j[section].erase(key.substr(dot + 1));
+    if (j[section].empty()) j.erase(section);  // a section that version did not have at all
   }
   return fnv1a(j.dump());
 }

@@ -63,7 +63,7 @@ void add_pairs(const engine::Simulation& sim, bool include_lubrication, Particle
   for (std::size_t k = 0; k < pairs.size() && k < pf.state.size(); ++k) {
     const std::uint8_t state = pf.state[k];
     const bool contact = state & engine::kPairContact;
-    if (!contact && !(include_lubrication && state == engine::kPairLubrication)) continue;
+    if (!contact && !(include_lubrication && (state & engine::kPairLubrication))) continue;
     const auto i = pairs.first()[k], j = pairs.second()[k];
     if (contact) {
       ++particles.coordination[i];

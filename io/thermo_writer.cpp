@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include "engine/errors.hpp"
@@ -17,8 +20,29 @@ std::string header() {
   return h + "\n";
 }
 
-engine::ThermoSample parse_row(const std::string& line) {
-  // Columns are written in thermo_columns() order; fill a sample through the same accessor.
+// The file's columns after `step`, as indices into thermo_columns(); from its header line. A
+// file written before a column was added lacks it: that column reads as NaN (no data).
+// std::nullopt when a name is not a column of this version, or one is repeated.
+std::optional<std::vector<std::size_t>> columns_of_header(const std::string& line) {
+  const auto& cols = engine::thermo_columns();
+  std::stringstream ss(line);
+  std::string name;
+  if (!std::getline(ss, name, ',') || name != "step") return std::nullopt;
+  std::vector<std::size_t> out;
+  while (std::getline(ss, name, ',')) {
+    const auto it = std::find(cols.begin(), cols.end(), name);
+    if (it == cols.end()) return std::nullopt;
+    const auto k = static_cast<std::size_t>(it - cols.begin());
+    if (std::find(out.begin(), out.end(), k) != out.end()) return std::nullopt;
+    out.push_back(k);
+  }
+  return out;
+}
+
+// Columns are in thermo_columns() order unless `file_columns` says otherwise (columns_of_header);
+// fill a sample through the same accessor.
+engine::ThermoSample parse_row(const std::string& line,
+                               const std::vector<std::size_t>* file_columns = nullptr) {
   engine::ThermoSample s;
   std::stringstream ss(line);
   std::string cell;
@@ -35,8 +59,16 @@ engine::ThermoSample parse_row(const std::string& line) {
       throw std::runtime_error("bad thermo row");
   }
   const auto& cols = engine::thermo_columns();
-  if (values.size() != cols.size()) throw std::runtime_error("bad thermo row");
-  for (std::size_t k = 0; k < values.size(); ++k) engine::thermo_field(s, k) = values[k];
+  if (file_columns == nullptr) {
+    if (values.size() != cols.size()) throw std::runtime_error("bad thermo row");
+    for (std::size_t k = 0; k < values.size(); ++k) engine::thermo_field(s, k) = values[k];
+    return s;
+  }
+  if (values.size() != file_columns->size()) throw std::runtime_error("bad thermo row");
+  for (std::size_t k = 0; k < cols.size(); ++k)
+    engine::thermo_field(s, k) = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < values.size(); ++k)
+    engine::thermo_field(s, (*file_columns)[k]) = values[k];
   return s;
 }
 }  // namespace
@@ -58,14 +90,15 @@ std::vector<engine::ThermoSample> read_thermo(const std::filesystem::path& file)
   if (!in) throw InputError(fmt::format("cannot read '{}'", file.string()));
   std::string line;
   std::getline(in, line);
-  if (line + "\n" != header())
+  const auto file_columns = columns_of_header(line);
+  if (!file_columns || file_columns->empty() || (*file_columns)[0] != 0)
     throw InputError(
         fmt::format("'{}' does not have the thermo.csv header of this version", file.string()));
   std::vector<engine::ThermoSample> rows;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     try {
-      rows.push_back(parse_row(line));
+      rows.push_back(parse_row(line, &*file_columns));
     } catch (const std::exception&) {
       break;  // a row cut by a kill: drop it and everything after
     }

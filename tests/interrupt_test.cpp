@@ -43,7 +43,8 @@ class Interrupt : public ::testing::Test {
       ::waitpid(child_, nullptr, 0);
     }
   }
-  // The reference: a run to strain 0.1 that nothing stops, long against the moment a stopped run is stopped on a fast node (a few thousand steps).
+  // The reference: a run to strain 0.1 that nothing stops, long against the moment a stopped run is
+  // stopped on a fast node (a few thousand steps).
   std::string straight_thermo() {
     const auto r = run_densa("run " + cfg_.string() + " --out " + (dir_ / "straight").string() +
                              " --threads 1");

@@ -45,6 +45,7 @@ struct ReferencePass {
   int lubricated = 0, lubricated_at_floor = 0;         // h <= h_cut a'; h <= h_min a' among them
   int contacts_across_y = 0, lubricated_across_y = 0;  // through the sheared boundary
   int active = 0;
+  int repelled = 0, repelled_beyond_lubrication = 0;  // h < h_R; and h > h_cut a' among them
 };
 
 // The forces and torques on every particle of `s` in a Lees–Edwards box of side L at time t
@@ -60,6 +61,10 @@ inline ReferencePass reference_force_pass(const engine::Parameters& p,
   const double kn = p.contact.kn, kt = p.contact.kt, mu = p.contact.friction;
   const double h_cut = p.lubrication.h_cut, h_min = p.lubrication.h_min;
   const bool lubrication = p.lubrication.enabled;
+  // The double-layer repulsion: F_R0 a_i a_j / ((a_i + a_j) a_s) e^(-h/lambda) n up to
+  // h_R = cutoff lambda, constant at contact value in an overlap; a_s the small radius.
+  const double f_r0 = p.repulsion.force, lambda = p.repulsion.length;
+  const double h_r = p.repulsion.cutoff * lambda, a_s = p.system.radius_small;
   double offset = std::fmod(rate * t * L, L);
   if (offset < 0) offset += L;
 
@@ -102,7 +107,8 @@ inline ReferencePass reference_force_pass(const engine::Parameters& p,
       const double h = d - ai - aj;
       const bool touching = h < 0.0;
       const bool lubricated = lubrication && h <= h_cut * a_min;
-      if (!touching && !lubricated) continue;
+      const bool repelled = f_r0 > 0.0 && h < h_r;
+      if (!touching && !lubricated && !repelled) continue;
       const Vec3 nv = (1.0 / d) * r;
       // Lever arms l_i = a_i d/(a_i + a_j), l_j = a_j d/(a_i + a_j) (docs/model.md "The lever
       // arms"), and the surface velocity difference du = u_i - u_j - (l_i w_i + l_j w_j) x n.
@@ -170,6 +176,14 @@ inline ReferencePass reference_force_pass(const engine::Parameters& p,
         if (slides) ++out.sliding;
         if (ai != aj) ++out.unequal_contacts;
         if (y_image != 0) ++out.contacts_across_y;
+      }
+      if (repelled) {
+        const double amplitude = f_r0 * ai * aj / ((ai + aj) * a_s);
+        const double f = h > 0.0 ? amplitude * std::exp(-h / lambda) : amplitude;
+        f_on_i += f * nv;
+        f_scale += f * (1.0 + L / d) + (h > 0.0 ? f * L / lambda : 0.0);
+        ++out.repelled;
+        if (!lubricated && !touching) ++out.repelled_beyond_lubrication;
       }
       // F on i, -F on j; torques T_i = -l_i n x F_t, T_j = -l_j n x F_t.
       add_force(i, f_on_i, f_scale);

@@ -49,8 +49,15 @@ struct Snapshot {
 // and the shear made are in place. Then every particle moves on by u dt, as the next step's
 // drift would (wrapped through the sheared box at t + dt), so that each spring must be turned
 // into its pair's new tangent plane.
-Snapshot dense_sheared_active_state() {
+// With `repulsion`, the double-layer repulsion on too, reaching past the lubrication cutoff
+// (lambda = 0.1: h_R = 0.7 against h_cut a' = 0.5), with or without lubrication.
+Snapshot dense_sheared_active_state(bool repulsion = false, bool lubrication = true) {
   engine::Parameters p;
+  if (repulsion) {
+    p.repulsion.force = 2.0;
+    p.repulsion.length = 0.1;
+  }
+  p.lubrication.enabled = lubrication;
   p.system.n = 500;
   p.system.phi = 0.58;
   p.system.seed = 7;
@@ -146,6 +153,37 @@ TEST(ReferenceForcePass, EngineMatchesTheNaiveReferenceOnADenseShearedActiveStat
       std::cout << threads << " threads, detail " << detail << ": forces " << f_err << ", torques "
                 << t_err << ", springs " << xi_err << " of their scale\n";
     }
+}
+
+TEST(ReferenceForcePass, RepulsionMatchesTheNaiveReferenceWithAndWithoutLubrication) {
+  for (bool lubrication : {true, false}) {
+    SCOPED_TRACE(::testing::Message() << "lubrication " << lubrication);
+    const Snapshot state = dense_sheared_active_state(true, lubrication);
+    const engine::ParticleStore& s = state.particles;
+    const Springs before = springs_of(s, state.pairs);
+    const testing_support::ReferencePass ref = testing_support::reference_force_pass(
+        state.params, s, state.box.length(), state.time, state.dt, before, state.activity);
+    EXPECT_GT(ref.contacts, 100);
+    EXPECT_GT(ref.repelled, 1000);
+    EXPECT_GT(ref.repelled_beyond_lubrication, 100);  // the reach grown past h_cut a' (or contact)
+    for (int threads : {1, 2})
+      for (bool detail : {false, true}) {
+        SCOPED_TRACE(::testing::Message() << threads << " threads, detail " << detail);
+        omp_set_num_threads(threads);
+        engine::ParticleStore p = s;
+        engine::PairList pairs = state.pairs;
+        engine::ForceCompute forces(state.params);
+        const engine::ForceStats stats =
+            forces.compute(p, pairs, state.box, state.activity, state.time, state.dt, 0.0, detail);
+        ASSERT_TRUE(stats.finite);
+        EXPECT_LT(worst_relative(p.force, ref.force, ref.force_scale), kTolerance);
+        EXPECT_LT(worst_relative(p.torque, ref.torque, ref.torque_scale), kTolerance);
+        std::size_t flagged = 0;
+        for (std::uint8_t st : forces.pair_forces().state)
+          flagged += (st & engine::kPairRepulsion) != 0;
+        EXPECT_EQ(flagged, static_cast<std::size_t>(ref.repelled));
+      }
+  }
 }
 
 // The pass's closing half kick, u += (dt/2) F/m and w += (dt/2) T/I, from the reference forces.

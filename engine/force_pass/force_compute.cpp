@@ -17,6 +17,7 @@ namespace densa::engine {
 ForceCompute::ForceCompute(const Parameters& p)
     : contact_{p.contact.kn, p.contact.kt, p.contact.friction},
       lubrication_{p.fluid.viscosity, p.lubrication.h_cut, p.lubrication.h_min},
+      repulsion_(engine::repulsion_model(p)),
       lubrication_on_(p.lubrication.enabled),
       prefetch_(prefetch_mode_from(p.run.prefetch)),
       viscosity_(p.fluid.viscosity) {}
@@ -43,8 +44,8 @@ void ForceCompute::refresh_constants(const ParticleStore& p) {
   classes_ = size_classes_of(p);
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b)
-      constants_[a][b] =
-          pair_constants(classes_.radius[a], classes_.radius[b], lubrication_, lubrication_on_);
+      constants_[a][b] = pair_constants(classes_.radius[a], classes_.radius[b], lubrication_,
+                                        lubrication_on_, repulsion_);
 }
 
 ContactForce ForceCompute::contact_forces(const ParticleStore& p, const PairList& pairs,
@@ -54,6 +55,15 @@ ContactForce ForceCompute::contact_forces(const ParticleStore& p, const PairList
   const Vec3 r = box.minimum_image(p.position[i], p.position[j]).r;
   const PairGeometry g = pair_geometry(r, norm2(r), c);
   return spring_forces(contact_, g, pairs.history()[k]);
+}
+
+Vec3 ForceCompute::repulsion_force(const ParticleStore& p, const PairList& pairs,
+                                   const LeesEdwardsBox& box, std::size_t k) const {
+  const std::uint32_t i = pairs.first()[k], j = pairs.second()[k];
+  const PairConstants& c = constants_[p.type[i] & 1][p.type[j] & 1];
+  const Vec3 r = box.minimum_image(p.position[i], p.position[j]).r;
+  const PairGeometry g = pair_geometry(r, norm2(r), c);
+  return repulsion_magnitude(c.repulsion_amplitude, repulsion_.length, g.h) * g.n;
 }
 
 ForceStats ForceCompute::compute(ParticleStore& p, PairList& pairs, const LeesEdwardsBox& box,

@@ -78,6 +78,11 @@ class ForceCompute {
   ContactForce contact_forces(const ParticleStore& particles, const PairList& pairs,
                               const LeesEdwardsBox& box, std::size_t k) const;
   const ContactModel& contact_model() const { return contact_; }
+  // The repulsion of pair k at the last evaluation (k in its range: state has kPairRepulsion),
+  // from the positions, exactly as the step applied it; on i.
+  Vec3 repulsion_force(const ParticleStore& particles, const PairList& pairs,
+                       const LeesEdwardsBox& box, std::size_t k) const;
+  const RepulsionModel& repulsion_model() const { return repulsion_; }
   // The store's size classes as of the last neighbour build (refreshed with the pair constants;
   // an InputError there when a class holds two radii, masses or moments of inertia).
   const SizeClasses& size_classes() const { return classes_; }
@@ -111,6 +116,7 @@ class ForceCompute {
  private:
   ContactModel contact_;
   LubricationModel lubrication_;
+  RepulsionModel repulsion_;
   bool lubrication_on_ = true;
   PrefetchPolicy prefetch_;
   double viscosity_ = 0.1;

@@ -26,6 +26,7 @@ enum PairState : std::uint8_t {
   kPairLubrication = 1,  // within the lubrication cutoff, not touching
   kPairContact = 2,      // touching (lubrication at h_min a' acts too, when enabled)
   kPairSliding = 4,      // flag on a contact at the Coulomb limit
+  kPairRepulsion = 8,    // flag: within the repulsion's range h_R (docs/model.md, "Forces")
 };
 
 struct PairSum {

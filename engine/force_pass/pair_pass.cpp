@@ -59,6 +59,8 @@ struct PairLoop {
   ContactModel contact;
   double dt;
   bool prefetch_partners;
+  bool repulsion_on;
+  double repulsion_length;
   double worst = 0.0;  // the largest overlap delta / a' met
 
   DENSA_INLINE const PairConstants& constants_of(std::uint32_t i, std::uint32_t j) const {
@@ -127,8 +129,14 @@ struct PairLoop {
     } else {
       erase_spring(k);  // the contact broke (or never formed)
     }
+    Vec3 f_pair = f_contact + f_hydro;
+    // The repulsion, within its range h_R (also in an overlap): central, no torque.
+    if (repulsion_on && g.h < c.repulsion_gap) {
+      f_pair += repulsion_magnitude(c.repulsion_amplitude, repulsion_length, g.h) * g.n;
+      state = static_cast<std::uint8_t>(state | kPairRepulsion);
+    }
     // T_i = -l_i n x F_t = a_i * (-(d/(a_i+a_j)) n x F_t)
-    deposit(k, i, j, PairSum{f_contact + f_hydro, (-g.arm_scale) * cross(g.n, f_tangential)});
+    deposit(k, i, j, PairSum{f_pair, (-g.arm_scale) * cross(g.n, f_tangential)});
     out_state[k] = state;
     if constexpr (kDetail) out_hydro[k] = f_hydro;
   }
@@ -276,7 +284,9 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
                                        box,
                                        contact_,
                                        dt,
-                                       prefetch_.partners()};
+                                       prefetch_.partners(),
+                                       repulsion_.on(),
+                                       repulsion_.length};
 
   const auto nt = static_cast<std::size_t>(omp_get_num_threads());
   const auto t = static_cast<std::size_t>(omp_get_thread_num());

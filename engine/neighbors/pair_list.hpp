@@ -31,10 +31,13 @@ namespace densa::engine {
 struct PairCutoff {
   double lubrication_h_cut = 0.0;  // extra gap h_cut * a' (0 without lubrication)
   double skin = 0.0;
-  // Largest centre distance at which i and j can interact before the next rebuild.
+  double repulsion_gap = 0.0;  // extra gap h_R, absolute (0 without the repulsion)
+  // Largest centre distance at which i and j can interact before the next rebuild:
+  // a_i + a_j + max(h_cut a', h_R) + skin.
   double list_distance(double ai, double aj) const {
     const double a_min = ai < aj ? ai : aj;
-    return ai + aj + lubrication_h_cut * a_min + skin;
+    const double lub = lubrication_h_cut * a_min;
+    return ai + aj + (repulsion_gap > lub ? repulsion_gap : lub) + skin;
   }
 };
 

@@ -22,6 +22,8 @@ StressParts compute_stress(const Simulation& sim) {
       add_outer(s.contact, r, c.normal + c.tangential, -inv_v);
     }
     add_outer(s.hydro, r, pf.hydro[k], -inv_v);
+    if (pf.state[k] & kPairRepulsion)
+      add_outer(s.repulsion, r, sim.forces().repulsion_force(p, pairs, box, k), -inv_v);
   }
   double sum_a3 = 0.0;
   for (double a : p.radius) sum_a3 += a * a * a;

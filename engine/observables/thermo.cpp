@@ -20,6 +20,7 @@ const Column kColumns[] = {
     {"eta_r", &ThermoSample::eta_r},
     {"eta_r_contact", &ThermoSample::eta_r_contact},
     {"eta_r_hydro", &ThermoSample::eta_r_hydro},
+    {"eta_r_repulsion", &ThermoSample::eta_r_repulsion},
     {"sigma_xy", &ThermoSample::sigma_xy},
     {"pressure", &ThermoSample::pressure},
     {"mu", &ThermoSample::mu},
@@ -78,6 +79,13 @@ ThermoSample compute_thermo(const Simulation& sim) {
   s.sigma_xy = eta * rate + st.contact.t[0][1] + st.hydro.t[0][1] + st.drag.t[0][1];
   Tensor3 particle = st.contact;
   particle += st.hydro;
+  // The repulsion's part (only when it is on: adding its zeros would turn a -0 into +0).
+  s.eta_r_repulsion = st.repulsion.t[0][1] * scale;
+  if (sim.forces().repulsion_model().on()) {
+    s.eta_r += s.eta_r_repulsion;
+    s.sigma_xy += st.repulsion.t[0][1];
+    particle += st.repulsion;
+  }
   s.pressure = -particle.trace() / 3.0;
   s.N1 = particle.t[0][0] - particle.t[1][1];
   s.N2 = particle.t[1][1] - particle.t[2][2];

@@ -1,9 +1,11 @@
 // One row of thermo output: the rheology and microstructure of docs/model.md ("Stress and
 // observables") for the current state.
-//   eta_r = 1 + (sigma^c + sigma^h + sigma^d)_xy / (eta_f rate), eta_r_contact = sigma^c_xy/(eta_f
-//   rate), eta_r_hydro = (sigma^h + sigma^d)_xy/(eta_f rate) (lubrication + drag);
-//   sigma_xy = eta_f rate eta_r (total shear stress); P = -tr(sigma^c + sigma^h)/3;
-//   N1 = s_xx - s_yy, N2 = s_yy - s_zz of sigma^c + sigma^h; mu = sigma_xy / P; J = eta_f rate/P;
+//   eta_r = 1 + (sigma^c + sigma^h + sigma^d + sigma^R)_xy / (eta_f rate), eta_r_contact =
+//   sigma^c_xy/(eta_f rate), eta_r_hydro = (sigma^h + sigma^d)_xy/(eta_f rate) (lubrication +
+//   drag), eta_r_repulsion = sigma^R_xy/(eta_f rate) (0 with the repulsion off);
+//   sigma_xy = eta_f rate eta_r (total shear stress); P = -tr(sigma^c + sigma^h + sigma^R)/3;
+//   N1 = s_xx - s_yy, N2 = s_yy - s_zz of sigma^c + sigma^h + sigma^R; mu = sigma_xy / P;
+//   J = eta_f rate/P;
 //   z = 2 N_contacts / N; n_fc = z if mu_p > 0 else 0 (frictional contacts per particle);
 //   z_nonsliding = 2 N_nonsliding / N if mu_p > 0 else 0 (contacts under the Coulomb limit);
 //   sliding = fraction of contacts at the Coulomb limit; theta_s (engine/suspension_temperature).
@@ -23,7 +25,7 @@ namespace densa::engine {
 struct ThermoSample {
   std::int64_t step = 0;  // the step count (written before the columns below)
   double strain = 0, time = 0;
-  double eta_r = 0, eta_r_contact = 0, eta_r_hydro = 0;
+  double eta_r = 0, eta_r_contact = 0, eta_r_hydro = 0, eta_r_repulsion = 0;
   double sigma_xy = 0, pressure = 0, mu = 0, J = 0, N1 = 0, N2 = 0;
   double z = 0, n_fc = 0, z_nonsliding = 0, sliding_fraction = 0, theta_s = 0, max_overlap = 0;
   double sigma_active_xy = 0, pressure_active = 0;

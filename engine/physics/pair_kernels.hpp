@@ -15,6 +15,7 @@
 #include <cmath>
 
 #include "engine/physics/batch_log.hpp"
+#include "engine/physics/repulsion.hpp"
 #include "engine/vec3.hpp"
 
 namespace densa::engine {
@@ -49,14 +50,16 @@ struct PairConstants {
   double inv_radius_sum = 0.5;  // 1 / (a_i + a_j)
   double share_i = 0.5;         // a_i / (a_i + a_j): l_i = share_i d
   double share_j = 0.5;
-  double a_min = 1.0;              // a'
-  double reach2 = 4.0;             // squared centre distance below which the pair interacts
-  double lub_gap_cut = 0.5;        // h_cut a'
-  double lub_gap_floor = 1e-3;     // h_min a'
-  double squeeze_prefactor = 0.0;  // X_A h
-  double shear_prefactor = 0.0;    // Y_A / ln(a'/h)
-  double squeeze_at_floor = 0.0;   // X_A at h = h_min a'
-  double shear_at_floor = 0.0;     // Y_A at h = h_min a'
+  double a_min = 1.0;                // a'
+  double reach2 = 4.0;               // squared centre distance below which the pair interacts
+  double lub_gap_cut = 0.5;          // h_cut a'
+  double lub_gap_floor = 1e-3;       // h_min a'
+  double squeeze_prefactor = 0.0;    // X_A h
+  double shear_prefactor = 0.0;      // Y_A / ln(a'/h)
+  double squeeze_at_floor = 0.0;     // X_A at h = h_min a'
+  double shear_at_floor = 0.0;       // Y_A at h = h_min a'
+  double repulsion_amplitude = 0.0;  // F_R0 a_i a_j / ((a_i + a_j) a_s) (0: off)
+  double repulsion_gap = 0.0;        // h_R
 };
 
 // Y_A = shear_prefactor ln(a'/h) from the logarithm ln(a'/h).
@@ -64,16 +67,20 @@ inline double shear_resistance_from_log(const PairConstants& c, double log_a_ove
   return c.shear_prefactor * log_a_over_h;
 }
 
-// reach = a_i + a_j + h_cut a' with lubrication, a_i + a_j (contact only) without.
+// reach = a_i + a_j + max(h_cut a' with lubrication, h_R with the repulsion): a_i + a_j
+// (contact only) with neither.
 inline PairConstants pair_constants(double ai, double aj, const LubricationModel& m,
-                                    bool lubrication = true) {
+                                    bool lubrication = true,
+                                    const RepulsionModel& repulsion = RepulsionModel{}) {
   PairConstants c;
   c.radius_sum = ai + aj;
   c.inv_radius_sum = 1.0 / c.radius_sum;
   c.share_i = ai / c.radius_sum;
   c.share_j = aj / c.radius_sum;
   c.a_min = ai < aj ? ai : aj;
-  const double reach = c.radius_sum + (lubrication ? m.h_cut * c.a_min : 0.0);
+  const double lub_reach = lubrication ? m.h_cut * c.a_min : 0.0;
+  const double rep_reach = repulsion_reach(repulsion);
+  const double reach = c.radius_sum + (rep_reach > lub_reach ? rep_reach : lub_reach);
   c.reach2 = reach * reach;
   c.lub_gap_cut = m.h_cut * c.a_min;
   c.lub_gap_floor = m.h_min * c.a_min;
@@ -82,6 +89,10 @@ inline PairConstants pair_constants(double ai, double aj, const LubricationModel
   c.squeeze_at_floor = c.squeeze_prefactor / c.lub_gap_floor;
   // (std::log: a constant of the table, the same for the one-pair and the batched kernels)
   c.shear_at_floor = shear_resistance_from_log(c, std::log(c.a_min / c.lub_gap_floor));
+  if (repulsion.on()) {
+    c.repulsion_amplitude = repulsion_amplitude(repulsion, ai, aj);
+    c.repulsion_gap = repulsion.gap_cut();
+  }
   return c;
 }
 

@@ -5,6 +5,7 @@
 
 #include "engine/physics/drag.hpp"
 #include "engine/physics/pair_kernels.hpp"
+#include "engine/physics/repulsion.hpp"
 #include "engine/state/particle_store.hpp"
 
 namespace densa::engine {
@@ -28,17 +29,27 @@ TimeScales time_scales(const Parameters& p) {
         t.lubrication = std::min(t.lubrication, m_red / xa);
       }
   }
+  const RepulsionModel repulsion = repulsion_model(p);
+  if (repulsion.on()) {
+    const double radii[2] = {p.system.radius_small, p.system.radius_large};
+    for (double ai : radii)
+      for (double aj : radii) {
+        const double mi = sphere_mass(p.system.density, ai), mj = sphere_mass(p.system.density, aj);
+        const double k = repulsion_stiffness(repulsion, repulsion_amplitude(repulsion, ai, aj));
+        t.repulsion = std::min(t.repulsion, M_PI * std::sqrt(mi * mj / (mi + mj) / k));
+      }
+  }
   return t;
 }
 
 double default_time_step(const Parameters& p) {
   const TimeScales t = time_scales(p);
-  return 0.45 * std::min({t.contact / 10.0, t.lubrication, t.drag});
+  return 0.45 * std::min({t.contact / 10.0, t.lubrication, t.drag, t.repulsion / 10.0});
 }
 
 double stable_time_step_limit(const Parameters& p) {
   const TimeScales t = time_scales(p);
-  return std::min({t.contact / 5.0, 0.8 * t.lubrication, t.drag});
+  return std::min({t.contact / 5.0, 0.8 * t.lubrication, t.drag, t.repulsion / 5.0});
 }
 
 }  // namespace densa::engine

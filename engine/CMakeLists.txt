@@ -7,4 +7,6 @@ target_include_directories(densa_engine PUBLIC ${PROJECT_SOURCE_DIR})
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set(DENSA_MVEC mvec)
 endif()
-target_link_libraries(densa_engine PUBLIC OpenMP::OpenMP_CXX ${DENSA_MVEC} PRIVATE densa_warnings)
+# Eigen: the stress tensor and the least-squares fit of the observables (ARCHITECTURE.md, "Eigen").
+target_link_libraries(densa_engine PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen ${DENSA_MVEC}
+                      PRIVATE densa_warnings)

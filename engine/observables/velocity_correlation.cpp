@@ -1,5 +1,6 @@
 #include "engine/observables/velocity_correlation.hpp"
 
+#include <Eigen/QR>
 #include <cmath>
 
 namespace densa::engine {
@@ -47,27 +48,30 @@ void VelocityCorrelation::add(const VelocityCorrelation& other) {
 }
 
 std::optional<double> VelocityCorrelation::fit_length(double r_min, double floor) const {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int m = 0;
+  // The fitted bins: from r_min, while c stays above `floor` times the first of them.
+  std::vector<double> r, ln_c;
   double first = 0.0;
   for (int b = 0; b < bins(); ++b) {
-    const double r = bin_centre(b);
-    if (r < r_min || count_[b] <= 0) continue;
+    if (bin_centre(b) < r_min || count_[b] <= 0) continue;
     const double c = value(b);
-    if (m == 0) {
+    if (r.empty()) {
       if (c <= 0.0) return std::nullopt;
       first = c;
     }
     if (c <= floor * first) break;
-    const double y = std::log(c);
-    sx += r;
-    sy += y;
-    sxx += r * r;
-    sxy += r * y;
-    ++m;
+    r.push_back(bin_centre(b));
+    ln_c.push_back(std::log(c));
   }
-  if (m < 3) return std::nullopt;
-  const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
+  if (r.size() < 3) return std::nullopt;
+  // ln c = ln A - r/xi in the least-squares sense: the Householder QR of the design matrix
+  // [1 r] (no normal equations, whose 2x2 determinant cancels when the bins lie far from r = 0).
+  const auto m = static_cast<Eigen::Index>(r.size());
+  Eigen::MatrixX2d design(m, 2);
+  design.col(0).setOnes();
+  design.col(1) = Eigen::Map<const Eigen::VectorXd>(r.data(), m);
+  const Eigen::Vector2d coefficients =
+      design.householderQr().solve(Eigen::Map<const Eigen::VectorXd>(ln_c.data(), m));
+  const double slope = coefficients(1);
   if (!(slope < 0.0)) return std::nullopt;
   return -1.0 / slope;
 }

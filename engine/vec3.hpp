@@ -44,27 +44,4 @@ constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
 constexpr double norm2(const Vec3& a) { return dot(a, a); }
 inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
-// 3x3 tensor, row-major: t[a][b] = sum r_a F_b.
-struct Tensor3 {
-  double t[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  Tensor3& operator+=(const Tensor3& o) {
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) t[a][b] += o.t[a][b];
-    return *this;
-  }
-  Tensor3& operator*=(double s) {
-    for (auto& row : t)
-      for (double& v : row) v *= s;
-    return *this;
-  }
-  double trace() const { return t[0][0] + t[1][1] + t[2][2]; }
-};
-
-inline void add_outer(Tensor3& m, const Vec3& r, const Vec3& f, double scale) {
-  const double rv[3] = {r.x, r.y, r.z};
-  const double fv[3] = {f.x, f.y, f.z};
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) m.t[a][b] += scale * rv[a] * fv[b];
-}
-
 }  // namespace densa::engine

@@ -99,7 +99,7 @@ TEST(ActivityOptions, PoissonClockAndZeroNetForceGiveTheSameBitsOnAnyThreadCount
     sim.run_steps(600);
     positions.push_back(sim.particles().position);
     run_origins.push_back(sim.particles().run_origin);
-    swim.push_back(engine::compute_stress(sim).active.t[0][1]);
+    swim.push_back(engine::compute_stress(sim).active(0, 1));
   }
   // One step at a time rather than in a batch.
   omp_set_num_threads(2);
@@ -107,7 +107,7 @@ TEST(ActivityOptions, PoissonClockAndZeroNetForceGiveTheSameBitsOnAnyThreadCount
   for (int k = 0; k < 600; ++k) single.step();
   positions.push_back(single.particles().position);
   run_origins.push_back(single.particles().run_origin);
-  swim.push_back(engine::compute_stress(single).active.t[0][1]);
+  swim.push_back(engine::compute_stress(single).active(0, 1));
   omp_set_num_threads(before);
   for (std::size_t k = 1; k < positions.size(); ++k) {
     EXPECT_TRUE(bitwise_equal(positions[0], positions[k])) << k;

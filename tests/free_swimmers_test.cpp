@@ -173,7 +173,7 @@ const Measured& measured(const std::string& clock) {
       sim->step();
       if (step % kSnapshotSteps == 0) m.snapshots.push_back(unwrapped_by_id(*sim));
       if (step % kSampleSteps != 0) continue;
-      swim += -engine::compute_stress(*sim).active.trace() / 3.0;
+      swim += engine::pressure_of(engine::compute_stress(*sim).active);
       double u2 = 0.0;
       for (const Vec3& u : sim->particles().velocity) u2 += norm2(u);
       kinetic += m.mass * u2 / (3.0 * sim->box().volume());

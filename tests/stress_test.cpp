@@ -26,10 +26,10 @@ TEST(Stress, ContactStressOfATouchingPairMatchesHandComputation) {
   // F on 0 = k_n delta n, r_01 = d n: sigma = -(1/V) d k_n delta n (x) n.
   const double f = p.contact.kn * overlap;
   const double expect = -d * f * 0.5 / (L * L * L);
-  EXPECT_NEAR(st.contact.t[0][1], expect, 1e-12);
-  EXPECT_NEAR(st.contact.t[0][0], expect, 1e-12);
-  EXPECT_NEAR(st.contact.t[2][2], 0.0, 1e-15);
-  EXPECT_NEAR(st.hydro.t[0][1], 0.0, 1e-15);
+  EXPECT_NEAR(st.contact(0, 1), expect, 1e-12);
+  EXPECT_NEAR(st.contact(0, 0), expect, 1e-12);
+  EXPECT_NEAR(st.contact(2, 2), 0.0, 1e-15);
+  EXPECT_NEAR(st.hydro(0, 1), 0.0, 1e-15);
 }
 
 TEST(Stress, PairAcrossTheShearedBoundaryUsesTheMinimumImage) {
@@ -49,8 +49,8 @@ TEST(Stress, PairAcrossTheShearedBoundaryUsesTheMinimumImage) {
   sim->refresh();
   const auto st = engine::compute_stress(*sim);
   const double f = p.contact.kn * overlap, d = 2.0 - overlap;
-  EXPECT_NEAR(st.contact.t[1][1], -d * f / (L * L * L), 1e-9);
-  EXPECT_NEAR(st.contact.t[0][0], 0.0, 1e-12);
+  EXPECT_NEAR(st.contact(1, 1), -d * f / (L * L * L), 1e-9);
+  EXPECT_NEAR(st.contact(0, 0), 0.0, 1e-12);
 }
 
 TEST(Stress, DragStressletGivesTheEinsteinViscosity) {

@@ -30,7 +30,7 @@ std::vector<testing_support::Sphere> pair(const Vec3& n, double d, int first = 0
 void expect_tensor(const engine::Tensor3& got, const double (&want)[3][3], double tol,
                    const char* what) {
   for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) EXPECT_NEAR(got.t[a][b], want[a][b], tol) << what << a << b;
+    for (int b = 0; b < 3; ++b) EXPECT_NEAR(got(a, b), want[a][b], tol) << what << a << b;
 }
 
 TEST(StressVirial, ContactStressWithATangentialSpringIsMinusRTimesF) {

@@ -17,10 +17,7 @@ using engine::Tensor3;
 using engine::Vec3;
 
 double max_abs_difference(const Tensor3& a, const Tensor3& b) {
-  double m = 0.0;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m = std::max(m, std::abs(a.t[r][c] - b.t[r][c]));
-  return m;
+  return (a - b).cwiseAbs().maxCoeff();
 }
 
 // One active sphere on a single long run through a sheared box, crossing x, y and z: at every
@@ -57,7 +54,7 @@ TEST(SwimStress, IsTheUnwrappedRunDisplacementTimesTheForceAcrossEveryBoundary) 
     const double d[3] = {dr.x, dr.y, dr.z}, f[3] = {force.x, force.y, force.z};
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
-        ASSERT_NEAR(now.t[a][b], -d[a] * f[b] / volume, 1e-12 * (1.0 + norm(dr)))
+        ASSERT_NEAR(now(a, b), -d[a] * f[b] / volume, 1e-12 * (1.0 + norm(dr)))
             << "step " << step << " [" << a << "][" << b << "]";
     ASSERT_LE(max_abs_difference(now, last), p.active.force * norm(r - last_r) / volume + 1e-12)
         << "step " << step;
@@ -109,7 +106,7 @@ TEST(SwimStress, DoesNotDependOnTheOriginOfTheBox) {
     b.run_steps(200);
     const Tensor3 sa = engine::compute_stress(a).active, sb = engine::compute_stress(b).active;
     double scale = 0.0;
-    for (int r = 0; r < 3; ++r) scale = std::max(scale, std::abs(sa.t[r][r]));
+    for (int r = 0; r < 3; ++r) scale = std::max(scale, std::abs(sa(r, r)));
     ASSERT_GT(scale, 0.0);
     EXPECT_LT(max_abs_difference(sa, sb), 1e-7 * scale);
     // What the wrapped-position virial would differ by: far above that tolerance.

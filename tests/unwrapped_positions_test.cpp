@@ -180,8 +180,8 @@ TEST(UnwrappedPositions, ACheckpointResumesThemBitwise) {
   const auto sa = engine::compute_stress(straight).active;
   const auto sb = engine::compute_stress(*resumed).active;
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) EXPECT_EQ(sa.t[r][c], sb.t[r][c]);
-  EXPECT_NE(sa.t[0][0], 0.0);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(sa(r, c), sb(r, c));
+  EXPECT_NE(sa(0, 0), 0.0);
 }
 
 // A checkpoint of format version 1 (tests/data/checkpoint_format1_active_n30.bin, written by

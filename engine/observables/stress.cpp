@@ -4,6 +4,13 @@
 
 namespace densa::engine {
 
+namespace {
+// sigma += scale r (x) f, component (a, b) += (scale r_a) f_b.
+void add_outer(Tensor3& sigma, const Vec3& r, const Vec3& f, double scale) {
+  sigma.noalias() += (scale * Eigen::Vector3d(r.x, r.y, r.z)) * Eigen::RowVector3d(f.x, f.y, f.z);
+}
+}  // namespace
+
 StressParts compute_stress(const Simulation& sim) {
   StressParts s;
   const auto& p = sim.particles();
@@ -28,7 +35,7 @@ StressParts compute_stress(const Simulation& sim) {
   const double eta = sim.params().fluid.viscosity;
   const double rate = sim.params().shear.rate;
   const double d = inv_v * (20.0 / 3.0) * M_PI * eta * sum_a3 * 0.5 * rate;
-  s.drag.t[0][1] = s.drag.t[1][0] = d;
+  s.drag(0, 1) = s.drag(1, 0) = d;
   // The swim stress: each active force with the particle's unwrapped displacement since its
   // run began (a particle whose run has not begun adds nothing).
   const auto& act = sim.activity();

@@ -72,19 +72,18 @@ ThermoSample compute_thermo(const Simulation& sim) {
   const StressParts st = compute_stress(sim);
   const double eta = prm.fluid.viscosity, rate = prm.shear.rate;
   const double scale = rate > 0.0 ? 1.0 / (eta * rate) : undefined;
-  s.eta_r_contact = st.contact.t[0][1] * scale;
-  s.eta_r_hydro = (st.hydro.t[0][1] + st.drag.t[0][1]) * scale;
+  s.eta_r_contact = st.contact(0, 1) * scale;
+  s.eta_r_hydro = (st.hydro(0, 1) + st.drag(0, 1)) * scale;
   s.eta_r = 1.0 + s.eta_r_contact + s.eta_r_hydro;
-  s.sigma_xy = eta * rate + st.contact.t[0][1] + st.hydro.t[0][1] + st.drag.t[0][1];
-  Tensor3 particle = st.contact;
-  particle += st.hydro;
-  s.pressure = -particle.trace() / 3.0;
-  s.N1 = particle.t[0][0] - particle.t[1][1];
-  s.N2 = particle.t[1][1] - particle.t[2][2];
+  s.sigma_xy = eta * rate + st.contact(0, 1) + st.hydro(0, 1) + st.drag(0, 1);
+  const Tensor3 particle = st.contact + st.hydro;
+  s.pressure = pressure_of(particle);
+  s.N1 = particle(0, 0) - particle(1, 1);
+  s.N2 = particle(1, 1) - particle(2, 2);
   s.mu = s.pressure > 0.0 ? s.sigma_xy / s.pressure : undefined;
   s.J = s.pressure > 0.0 ? eta * rate / s.pressure : undefined;
-  s.sigma_active_xy = st.active.t[0][1];
-  s.pressure_active = -st.active.trace() / 3.0;
+  s.sigma_active_xy = st.active(0, 1);
+  s.pressure_active = pressure_of(st.active);
 
   const auto& pf = sim.forces().pair_forces();
   std::size_t contacts = 0, sliding = 0;

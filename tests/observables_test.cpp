@@ -2,6 +2,7 @@
 // from block fluctuations and the velocity correlation length.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <random>
 
 #include "engine/observables/suspension_temperature.hpp"
@@ -49,38 +50,24 @@ TEST(VelocityCorrelation, ExponentiallyCorrelatedFieldGivesItsLength) {
   engine::LeesEdwardsBox box(L, 0.0);
   std::vector<Vec3> pos(n);
   for (auto& r : pos) r = {u(rng), u(rng), u(rng)};
-  std::vector<double> c(static_cast<std::size_t>(n) * n);
+  Eigen::MatrixXd cov(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
-      c[static_cast<std::size_t>(i) * n + j] =
+      cov(i, j) =
           std::exp(-norm(box.minimum_image(pos[i], pos[j]).r) / ell) + (i == j ? 1e-9 : 0.0);
-  // In-place Cholesky, lower triangle.
-  for (int j = 0; j < n; ++j) {
-    double d = c[static_cast<std::size_t>(j) * n + j];
-    for (int k = 0; k < j; ++k)
-      d -= c[static_cast<std::size_t>(j) * n + k] * c[static_cast<std::size_t>(j) * n + k];
-    ASSERT_GT(d, 0.0);
-    d = std::sqrt(d);
-    c[static_cast<std::size_t>(j) * n + j] = d;
-    for (int i = j + 1; i < n; ++i) {
-      double s = c[static_cast<std::size_t>(i) * n + j];
-      for (int k = 0; k < j; ++k)
-        s -= c[static_cast<std::size_t>(i) * n + k] * c[static_cast<std::size_t>(j) * n + k];
-      c[static_cast<std::size_t>(i) * n + j] = s / d;
-    }
-  }
+  const Eigen::LLT<Eigen::MatrixXd> cholesky(cov);
+  ASSERT_EQ(cholesky.info(), Eigen::Success);
   engine::VelocityCorrelation corr(0.5 * L, 24);
   for (int sample = 0; sample < 30; ++sample) {
-    std::vector<Vec3> v(n);
+    // Each component: u_a = L z with z independent standard normals, so <u_a u_a^T> = L L^T.
+    Eigen::Matrix3Xd field(3, n);
     for (int a = 0; a < 3; ++a) {
-      std::vector<double> z(n);
+      Eigen::VectorXd z(n);
       for (auto& x : z) x = g(rng);
-      for (int i = 0; i < n; ++i) {
-        double s = 0;
-        for (int k = 0; k <= i; ++k) s += c[static_cast<std::size_t>(i) * n + k] * z[k];
-        (a == 0 ? v[i].x : a == 1 ? v[i].y : v[i].z) = s;
-      }
+      field.row(a) = (cholesky.matrixL() * z).transpose();
     }
+    std::vector<Vec3> v(n);
+    for (int i = 0; i < n; ++i) v[i] = {field(0, i), field(1, i), field(2, i)};
     corr.add_sample(pos, v, box);
   }
   const auto xi = corr.fit_length(0.5, 0.1);

@@ -1,6 +1,8 @@
-# Every tests/*_test.cpp goes into one GoogleTest binary; each TEST is its own ctest entry.
+# Every *_test.cpp under tests/ (whose folders mirror the sources': engine/state/, io/, app/ ...;
+# cli/ runs the densa binary; support/ holds the shared helpers) goes into one GoogleTest binary;
+# each TEST is its own ctest entry.
 include(GoogleTest)
-file(GLOB DENSA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+file(GLOB_RECURSE DENSA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(densa_tests ${DENSA_TEST_SOURCES})
 target_link_libraries(densa_tests PRIVATE densa_app GTest::gtest GTest::gtest_main densa_warnings)
 target_compile_definitions(densa_tests PRIVATE DENSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -12,15 +14,15 @@ gtest_discover_tests(densa_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 find_program(DENSA_OBJDUMP objdump)
 if(DENSA_OBJDUMP AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_test(NAME PrefetchEmitted.PairLoopsParticlePassAndDrift
-           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/prefetch_emitted_test.sh ${DENSA_OBJDUMP}
-                   $<TARGET_FILE:densa_engine>)
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/engine/parallel/prefetch_emitted_test.sh
+                   ${DENSA_OBJDUMP} $<TARGET_FILE:densa_engine>)
 endif()
 
 # bench/compare_builds.sh, the paired A/B comparison of two builds (docs/performance.md).
 find_program(DENSA_TASKSET taskset)
 if(DENSA_TASKSET)
   add_test(NAME CompareBuilds.SameBuildGivesARatioAndBadArgumentsExitWith2
-           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/compare_builds_test.sh
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bench/compare_builds_test.sh
                    ${PROJECT_SOURCE_DIR}/bench/compare_builds.sh $<TARGET_FILE:densa>)
 endif()
 

@@ -36,8 +36,8 @@ constexpr std::size_t kPrefetchAhead = 64;
 // compiler keeps them in registers across the byte-sized state stores. (Left to itself, GCC makes
 // interact() a function of its own, called for every pair in range with nine arguments, and the
 // call takes 0.10-0.13 of the pair pass's time: docs/performance.md, "The pair pass";
-// tests/prefetch_emitted_test.sh.) The size-class table stays in the caller: its address goes to
-// the batched resistances, and this object's must not escape.
+// tests/engine/parallel/prefetch_emitted_test.sh.) The size-class table stays in the caller: its
+// address goes to the batched resistances, and this object's must not escape.
 template <bool kLubrication, bool kDetail>
 struct PairLoop {
   const std::uint32_t* first;

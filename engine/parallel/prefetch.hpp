@@ -6,8 +6,8 @@
 // Every prefetch goes through prefetch_line / prefetch_for_write, an `asm volatile` on x86. GCC
 // treats __builtin_prefetch as free of side effects, so a helper made only of them can be
 // judged `const` and a call to it that was not inlined early deleted as dead code, and the
-// batched pair loop then has no prefetch at all. tests/prefetch_emitted_test.sh checks the
-// object code.
+// batched pair loop then has no prefetch at all. tests/engine/parallel/prefetch_emitted_test.sh
+// checks the object code.
 #pragma once
 
 #include <unistd.h>

@@ -140,7 +140,7 @@ enum class LubricationRegime { none, floor, gap };
 // together: this sets xa, and ya at the floor; in the gap, Y_A = shear_resistance_from_log of
 // ln(log_arg). The pair loop runs the batched twins of these three functions,
 // engine/physics/pair_kernels_batch.hpp, which give the same bits
-// (tests/pair_kernels_batch_test.cpp): a change here is made there too.
+// (tests/engine/physics/pair_kernels_batch_test.cpp): a change here is made there too.
 inline LubricationRegime lubrication_regime(const PairConstants& c, double h, double& xa,
                                             double& ya, double& log_arg) {
   if (h > c.lub_gap_cut) return LubricationRegime::none;

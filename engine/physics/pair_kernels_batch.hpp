@@ -7,9 +7,10 @@
 //                                  gap, its logarithms two at a time by log_batch)
 //   lubrication_resistances    <-> batch_lubrication_resistances (both)
 // with the same operations in the same order on each lane, so the same bits:
-// tests/pair_kernels_batch_test.cpp pins every output of a batch to the one-pair kernels' over
-// the whole range of gaps (beyond h_cut a', in the gap, at and below the floor h_min a', in an
-// overlap), both size classes and every batch length. A change of a formula changes both.
+// tests/engine/physics/pair_kernels_batch_test.cpp pins every output of a batch to the one-pair
+// kernels' over the whole range of gaps (beyond h_cut a', in the gap, at and below the floor
+// h_min a', in an overlap), both size classes and every batch length. A change of a formula
+// changes both.
 //
 // Why a batch without a branch: whether a pair is in range, in the gap or at the floor changes
 // from pair to pair with no pattern a predictor can learn, except by remembering the whole list.

@@ -4,7 +4,7 @@
 // (io/checkpoint.cpp): a physics key added to io/config.cpp changes the hash of that config, and
 // checkpoint_physics_hash must leave the key out for the files written before it, or every run
 // written before stops resuming ("config hash mismatch"). The format 1 file is read by
-// tests/unwrapped_positions_test.cpp.
+// tests/engine/state/unwrapped_positions_test.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>

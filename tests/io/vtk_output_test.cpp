@@ -1,6 +1,6 @@
 // The VTK writers (io/vtk_writer.hpp) read back with VTK's own XML reader: arrays, types and
 // values, boundary-crossing contacts as two half-segments, the sheared box and TimeValue.
-// The series and their .pvd collections: tests/vtk_series_test.cpp.
+// The series and their .pvd collections: tests/io/vtk_series_test.cpp.
 #include <array>
 #include <cmath>
 #include <cstdint>

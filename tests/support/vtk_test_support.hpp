@@ -1,4 +1,4 @@
-// What the VTK output tests share (tests/vtk_output_test.cpp, tests/vtk_series_test.cpp): a
+// What the VTK output tests share (tests/io/vtk_output_test.cpp, tests/io/vtk_series_test.cpp): a
 // scratch directory, a small frame with every kind of contact, and reading files back.
 #pragma once
 

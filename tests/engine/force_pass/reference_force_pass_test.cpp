@@ -1,7 +1,7 @@
 // The engine's force pass (ForceCompute: batched pair loop, per-particle sums or per-pair records,
 // threads' shares of the pair list) against the naive O(N^2) reference of
-// tests/reference_force_pass.hpp, on a dense sheared state with springs in place, lubrication,
-// activity and pairs through the sheared boundary, with 1 and 2 threads.
+// tests/engine/force_pass/reference_force_pass.hpp, on a dense sheared state with springs in place,
+// lubrication, activity and pairs through the sheared boundary, with 1 and 2 threads.
 #include <gtest/gtest.h>
 #include <omp.h>
 

@@ -2,7 +2,7 @@
 // docs/model.md, "Stress and observables"), dr_i the unwrapped displacement of active particle i
 // since its run began: its index order, that it does not jump when a particle crosses a boundary,
 // and that it does not depend on where the origin of the box is. (Its free-particle value:
-// tests/free_swimmers_test.cpp.)
+// tests/engine/physics/free_swimmers_test.cpp.)
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -2,7 +2,7 @@
 // with mean tau_p where the fixed clock's are tau_p exactly; with the Poisson clock and the
 // zero net force a run is still the same bits on any thread count and step by step or in a
 // batch; bad values are refused naming the key. (Their free-particle results:
-// tests/free_swimmers_test.cpp.)
+// tests/engine/physics/free_swimmers_test.cpp.)
 #include <gtest/gtest.h>
 #include <omp.h>
 

@@ -1,7 +1,7 @@
 // Lubrication (docs/model.md, "Forces"): the shear term of equal spheres by hand (unequal radii
-// against Jeffrey & Onishi: tests/lubrication_jeffrey_onishi_test.cpp), the approach of two spheres
-// under a constant force against the analytic integral, and the properties every pair force must
-// have (momentum, objectivity, dissipation).
+// against Jeffrey & Onishi: tests/engine/physics/lubrication_jeffrey_onishi_test.cpp), the approach
+// of two spheres under a constant force against the analytic integral, and the properties every
+// pair force must have (momentum, objectivity, dissipation).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -113,8 +113,9 @@ TEST(Lubrication, RigidBodyMotionOfThePairGivesNoForce) {
   }
 }
 
-// Over the whole range validate accepts, 0 < h_min < h_cut <= 1 (tests/lubrication_inputs_test.cpp
-// for the refusals): every pair, touching or apart up to the cutoff, dissipates.
+// Over the whole range validate accepts, 0 < h_min < h_cut <= 1
+// (tests/engine/physics/lubrication_inputs_test.cpp for the refusals): every pair, touching or
+// apart up to the cutoff, dissipates.
 TEST(Lubrication, DissipatesEnergyForEveryPairAndEveryAllowedCutoff) {
   std::mt19937_64 rng(13);
   const double h_cuts[] = {2e-3, 0.05, 0.5, 0.9, 1.0};

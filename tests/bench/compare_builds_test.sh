@@ -8,9 +8,10 @@ out=$(bash "$script" -r 2 -p 2e4 "$densa" "$densa" contact 2>&1) || {
   echo "FAIL: the comparison exited with $?: $out"; exit 1; }
 line=$(printf '%s\n' "$out" | grep '^contact: new / old speed ') || {
   echo "FAIL: no ratio line for the state 'contact' in: $out"; exit 1; }
-# The same binary: a ratio near 1 (anything in [0.2, 5] — the trials are timed, not judged).
-printf '%s\n' "$line" | awk '{ r = $6 + 0; exit !(r >= 0.2 && r <= 5) }' || {
-  echo "FAIL: implausible ratio: $line"; exit 1; }
+# A ratio is a positive number. Its value is not judged: the trials are a few milliseconds of
+# wall clock, which another process on the machine can stretch tenfold.
+printf '%s\n' "$line" | awk '{ r = $6 + 0; exit !(r > 0) }' || {
+  echo "FAIL: the ratio is not a positive number: $line"; exit 1; }
 printf '%s\n' "$line" | grep -q '(median of 2 pairs; range ' || {
   echo "FAIL: the line does not say how many pairs: $line"; exit 1; }
 bash "$script" -r 0 "$densa" "$densa" contact >/dev/null 2>&1

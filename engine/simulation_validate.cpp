@@ -115,7 +115,7 @@ void validate_run(const Parameters& p) {
         p.system.n, L, reach));
   // One step must move no sphere by half a radius, whether sheared (speed rate * L at the
   // top of the box) or active (terminal speed F_a / 6 pi eta a), and the run must end: absurd
-  // values used to overflow positions (UB in the cell list) or the step count (docs/
+  // values would overflow positions (UB in the cell list) or the step count (docs/
   // reliability.md).
   const double dt = p.run.dt > 0.0 ? p.run.dt : default_time_step(p);
   const double a_min = std::min(p.system.radius_small, p.system.radius_large);

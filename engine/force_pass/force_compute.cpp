@@ -206,25 +206,22 @@ bool ForceCompute::run_opening(Evaluation& e, ThreadResult& mine) {
   return go;
 }
 
-// This thread's share of the pair pass, in the variant of (lubrication, detail); its busy time
-// for the load imbalance and the balance window.
+// This thread's share of the pair pass, in the variant of (lubrication, detail, repulsion); its
+// busy time for the load imbalance and the balance window.
 void ForceCompute::run_pair_pass(Evaluation& e, ThreadResult& mine) {
   const auto me = static_cast<std::size_t>(omp_get_thread_num());
   double thread_max_overlap = 0.0;
   const double busy_from = omp_get_wtime();
-  if (lubrication_on_) {
-    if (e.detail) {
-      pair_pass<true, true>(e.p, e.pairs, e.box, e.dt, thread_max_overlap);
-    } else {
-      pair_pass<true, false>(e.p, e.pairs, e.box, e.dt, thread_max_overlap);
-    }
-  } else {
-    if (e.detail) {
-      pair_pass<false, true>(e.p, e.pairs, e.box, e.dt, thread_max_overlap);
-    } else {
-      pair_pass<false, false>(e.p, e.pairs, e.box, e.dt, thread_max_overlap);
-    }
-  }
+  using PairPass =
+      void (ForceCompute::*)(ParticleStore&, PairList&, const LeesEdwardsBox&, double, double&);
+  // [4 lubrication + 2 detail + repulsion]
+  static constexpr PairPass kPairPasses[8] = {
+      &ForceCompute::pair_pass<false, false, false>, &ForceCompute::pair_pass<false, false, true>,
+      &ForceCompute::pair_pass<false, true, false>,  &ForceCompute::pair_pass<false, true, true>,
+      &ForceCompute::pair_pass<true, false, false>,  &ForceCompute::pair_pass<true, false, true>,
+      &ForceCompute::pair_pass<true, true, false>,   &ForceCompute::pair_pass<true, true, true>};
+  const int variant = 4 * lubrication_on_ + 2 * e.detail + repulsion_.on();
+  (this->*kPairPasses[variant])(e.p, e.pairs, e.box, e.dt, thread_max_overlap);
   const double busy = omp_get_wtime() - busy_from;
   timing_.add_pair_busy(me, busy);
   mine.times.pairs = busy;

@@ -143,7 +143,7 @@ class ForceCompute {
   void wait_for_team(double& waited);
   void end_evaluation(const Evaluation& e, ForceStats& stats, int team);
   // engine/force_pass/pair_pass.cpp
-  template <bool kLubrication, bool kDetail>
+  template <bool kLubrication, bool kDetail, bool kRepulsion>
   void pair_pass(ParticleStore& particles, PairList& pairs, const LeesEdwardsBox& box, double dt,
                  double& max_overlap);
   BalanceWindow balance_window_;  // the pair pass's busy times, for ranges_.rebalance

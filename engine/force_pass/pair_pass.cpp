@@ -1,6 +1,6 @@
 // ForceCompute's pair pass (the pair loop of engine/force_pass/force_compute.hpp, step 1), in its
-// own file: the batched lubrication loop and the contact-only loop, instantiated for the four
-// (lubrication, detail) cases that ForceCompute::evaluate calls.
+// own file: the batched lubrication loop and the contact-only loop, instantiated for the eight
+// (lubrication, detail, repulsion) cases that ForceCompute::evaluate calls.
 #include <omp.h>
 
 #include <algorithm>
@@ -38,7 +38,11 @@ constexpr std::size_t kPrefetchAhead = 64;
 // call takes 0.10-0.13 of the pair pass's time: docs/performance.md, "The pair pass";
 // tests/engine/parallel/prefetch_emitted_test.sh.) The size-class table stays in the caller: its
 // address goes to the batched resistances, and this object's must not escape.
-template <bool kLubrication, bool kDetail>
+//
+// The repulsion is a template case of its own: as a run-time flag tested for every pair in range
+// it took the full model (repulsion off) 0.94 of its speed (bench/compare_builds.sh -r 12,
+// `full`).
+template <bool kLubrication, bool kDetail, bool kRepulsion>
 struct PairLoop {
   const std::uint32_t* first;
   const std::uint32_t* second;
@@ -59,7 +63,6 @@ struct PairLoop {
   ContactModel contact;
   double dt;
   bool prefetch_partners;
-  bool repulsion_on;
   double repulsion_length;
   double worst = 0.0;  // the largest overlap delta / a' met
 
@@ -131,9 +134,11 @@ struct PairLoop {
     }
     Vec3 f_pair = f_contact + f_hydro;
     // The repulsion, within its range h_R (also in an overlap): central, no torque.
-    if (repulsion_on && g.h < c.repulsion_gap) {
-      f_pair += repulsion_magnitude(c.repulsion_amplitude, repulsion_length, g.h) * g.n;
-      state = static_cast<std::uint8_t>(state | kPairRepulsion);
+    if constexpr (kRepulsion) {
+      if (g.h < c.repulsion_gap) {
+        f_pair += repulsion_magnitude(c.repulsion_amplitude, repulsion_length, g.h) * g.n;
+        state = static_cast<std::uint8_t>(state | kPairRepulsion);
+      }
     }
     // T_i = -l_i n x F_t = a_i * (-(d/(a_i+a_j)) n x F_t)
     deposit(k, i, j, PairSum{f_pair, (-g.arm_scale) * cross(g.n, f_tangential)});
@@ -260,33 +265,32 @@ struct PairLoop {
 
 // The pair loop (docs/model.md, "Forces": lubrication and contact), PairLoop's. Thread t takes
 // ranges t, t + T, ... of PairRanges (one each when the team is complete).
-template <bool kLubrication, bool kDetail>
+template <bool kLubrication, bool kDetail, bool kRepulsion>
 void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdwardsBox& box,
                              double dt, double& max_overlap) {
   PairConstants table[4];  // [2 * class_i + class_j]
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) table[2 * a + b] = constants_[a][b];
   PairForces& pf = pair_forces_;
-  PairLoop<kLubrication, kDetail> loop{pairs.first().data(),
-                                       pairs.second().data(),
-                                       pairs.history().data(),
-                                       p.position.data(),
-                                       p.velocity.data(),
-                                       p.omega.data(),
-                                       p.type.data(),
-                                       pf.sum.data(),
-                                       pf.state.data(),
-                                       pf.hydro.data(),
-                                       particle_sum_.data(),
-                                       kDetail ? nullptr : particle_sum_.data(),
-                                       ranges_.pair_cuts(),
-                                       table,
-                                       box,
-                                       contact_,
-                                       dt,
-                                       prefetch_.partners(),
-                                       repulsion_.on(),
-                                       repulsion_.length};
+  PairLoop<kLubrication, kDetail, kRepulsion> loop{pairs.first().data(),
+                                                   pairs.second().data(),
+                                                   pairs.history().data(),
+                                                   p.position.data(),
+                                                   p.velocity.data(),
+                                                   p.omega.data(),
+                                                   p.type.data(),
+                                                   pf.sum.data(),
+                                                   pf.state.data(),
+                                                   pf.hydro.data(),
+                                                   particle_sum_.data(),
+                                                   kDetail ? nullptr : particle_sum_.data(),
+                                                   ranges_.pair_cuts(),
+                                                   table,
+                                                   box,
+                                                   contact_,
+                                                   dt,
+                                                   prefetch_.partners(),
+                                                   repulsion_.length};
 
   const auto nt = static_cast<std::size_t>(omp_get_num_threads());
   const auto t = static_cast<std::size_t>(omp_get_thread_num());
@@ -300,13 +304,21 @@ void ForceCompute::pair_pass(ParticleStore& p, PairList& pairs, const LeesEdward
   if (loop.worst > max_overlap) max_overlap = loop.worst;
 }
 
-template void ForceCompute::pair_pass<true, true>(ParticleStore&, PairList&, const LeesEdwardsBox&,
-                                                  double, double&);
-template void ForceCompute::pair_pass<true, false>(ParticleStore&, PairList&, const LeesEdwardsBox&,
-                                                   double, double&);
-template void ForceCompute::pair_pass<false, true>(ParticleStore&, PairList&, const LeesEdwardsBox&,
-                                                   double, double&);
-template void ForceCompute::pair_pass<false, false>(ParticleStore&, PairList&,
-                                                    const LeesEdwardsBox&, double, double&);
+template void ForceCompute::pair_pass<true, true, true>(ParticleStore&, PairList&,
+                                                        const LeesEdwardsBox&, double, double&);
+template void ForceCompute::pair_pass<true, true, false>(ParticleStore&, PairList&,
+                                                         const LeesEdwardsBox&, double, double&);
+template void ForceCompute::pair_pass<true, false, true>(ParticleStore&, PairList&,
+                                                         const LeesEdwardsBox&, double, double&);
+template void ForceCompute::pair_pass<true, false, false>(ParticleStore&, PairList&,
+                                                          const LeesEdwardsBox&, double, double&);
+template void ForceCompute::pair_pass<false, true, true>(ParticleStore&, PairList&,
+                                                         const LeesEdwardsBox&, double, double&);
+template void ForceCompute::pair_pass<false, true, false>(ParticleStore&, PairList&,
+                                                          const LeesEdwardsBox&, double, double&);
+template void ForceCompute::pair_pass<false, false, true>(ParticleStore&, PairList&,
+                                                          const LeesEdwardsBox&, double, double&);
+template void ForceCompute::pair_pass<false, false, false>(ParticleStore&, PairList&,
+                                                           const LeesEdwardsBox&, double, double&);
 
 }  // namespace densa::engine

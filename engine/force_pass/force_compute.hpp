@@ -78,6 +78,11 @@ class ForceCompute {
   ContactForce contact_forces(const ParticleStore& particles, const PairList& pairs,
                               const LeesEdwardsBox& box, std::size_t k) const;
   const ContactModel& contact_model() const { return contact_; }
+  // The repulsion of pair k at the last evaluation (k in its range: state has kPairRepulsion),
+  // from the positions, exactly as the step applied it; on i.
+  Vec3 repulsion_force(const ParticleStore& particles, const PairList& pairs,
+                       const LeesEdwardsBox& box, std::size_t k) const;
+  const RepulsionModel& repulsion_model() const { return repulsion_; }
   // The store's size classes as of the last neighbour build (refreshed with the pair constants;
   // an InputError there when a class holds two radii, masses or moments of inertia).
   const SizeClasses& size_classes() const { return classes_; }
@@ -111,6 +116,7 @@ class ForceCompute {
  private:
   ContactModel contact_;
   LubricationModel lubrication_;
+  RepulsionModel repulsion_;
   bool lubrication_on_ = true;
   PrefetchPolicy prefetch_;
   double viscosity_ = 0.1;
@@ -137,7 +143,7 @@ class ForceCompute {
   void wait_for_team(double& waited);
   void end_evaluation(const Evaluation& e, ForceStats& stats, int team);
   // engine/force_pass/pair_pass.cpp
-  template <bool kLubrication, bool kDetail>
+  template <bool kLubrication, bool kDetail, bool kRepulsion>
   void pair_pass(ParticleStore& particles, PairList& pairs, const LeesEdwardsBox& box, double dt,
                  double& max_overlap);
   BalanceWindow balance_window_;  // the pair pass's busy times, for ranges_.rebalance

@@ -20,6 +20,7 @@ const Column kColumns[] = {
     {"eta_r", &ThermoSample::eta_r},
     {"eta_r_contact", &ThermoSample::eta_r_contact},
     {"eta_r_hydro", &ThermoSample::eta_r_hydro},
+    {"eta_r_repulsion", &ThermoSample::eta_r_repulsion},
     {"sigma_xy", &ThermoSample::sigma_xy},
     {"pressure", &ThermoSample::pressure},
     {"mu", &ThermoSample::mu},
@@ -76,7 +77,14 @@ ThermoSample compute_thermo(const Simulation& sim) {
   s.eta_r_hydro = (st.hydro(0, 1) + st.drag(0, 1)) * scale;
   s.eta_r = 1.0 + s.eta_r_contact + s.eta_r_hydro;
   s.sigma_xy = eta * rate + st.contact(0, 1) + st.hydro(0, 1) + st.drag(0, 1);
-  const Tensor3 particle = st.contact + st.hydro;
+  Tensor3 particle = st.contact + st.hydro;
+  // The repulsion's part (only when it is on: adding its zeros would turn a -0 into +0).
+  s.eta_r_repulsion = st.repulsion(0, 1) * scale;
+  if (sim.forces().repulsion_model().on()) {
+    s.eta_r += s.eta_r_repulsion;
+    s.sigma_xy += st.repulsion(0, 1);
+    particle += st.repulsion;
+  }
   s.pressure = pressure_of(particle);
   s.N1 = particle(0, 0) - particle(1, 1);
   s.N2 = particle(1, 1) - particle(2, 2);

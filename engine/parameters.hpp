@@ -26,6 +26,10 @@ struct ContactParams {
   double kn = 1e4;
   double kt = 1e4;
   double friction = 1.0;  // mu_p
+  // The friction law (docs/model.md, "Forces"): "constant" (Coulomb, |F_t| <= mu_p F_n, on every
+  // contact) or "critical_load" (frictionless while F_n <= F_CL, then |F_t| <= mu_p (F_n - F_CL)).
+  std::string friction_model = "constant";
+  double critical_load = 0.0;  // F_CL, for friction_model = "critical_load"
 };
 
 struct LubricationParams {

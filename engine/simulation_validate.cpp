@@ -52,6 +52,16 @@ void validate_forces(const Parameters& p) {
   positive(p.contact.kn, "contact.kn");
   non_negative(p.contact.kt, "contact.kt");
   non_negative(p.contact.friction, "contact.friction");
+  if (p.contact.friction_model != "constant" && p.contact.friction_model != "critical_load")
+    throw InputError("contact.friction_model must be \"constant\" or \"critical_load\" (got \"" +
+                     p.contact.friction_model + "\")");
+  if (p.contact.friction_model == "critical_load") {
+    positive(p.contact.critical_load, "contact.critical_load");
+  } else if (p.contact.critical_load != 0.0) {
+    throw InputError(
+        "contact.critical_load is the critical load model's: set contact.friction_model = "
+        "\"critical_load\" with it");
+  }
   positive(p.lubrication.h_cut, "lubrication.h_cut");
   positive(p.lubrication.h_min, "lubrication.h_min");
   // The shear resistance Y_A ~ ln(a'/h) is negative for gaps beyond a': a cutoff beyond 1 would

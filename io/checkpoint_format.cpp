@@ -12,10 +12,12 @@
 namespace densa::io {
 
 std::uint64_t checkpoint_physics_hash(const engine::Parameters& p, std::uint32_t version) {
-  // Version 1 knew neither active.clock nor active.zero_net_force, versions 1 and 2 not the
-  // repulsion (their configs parse with these keys at their defaults, the physics they ran).
+  // Version 1 knew neither active.clock nor active.zero_net_force, versions 1 and 2 neither the
+  // repulsion nor the friction model (their configs parse with these keys at their defaults, the
+  // physics they ran).
   const std::vector<std::string> repulsion = {"repulsion.force", "repulsion.length",
-                                              "repulsion.cutoff"};
+                                              "repulsion.cutoff", "contact.friction_model",
+                                              "contact.critical_load"};
   if (version == 1) {
     std::vector<std::string> absent = {"active.clock", "active.zero_net_force"};
     absent.insert(absent.end(), repulsion.begin(), repulsion.end());

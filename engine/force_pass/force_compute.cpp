@@ -15,7 +15,8 @@
 namespace densa::engine {
 
 ForceCompute::ForceCompute(const Parameters& p)
-    : contact_{p.contact.kn, p.contact.kt, p.contact.friction},
+    : contact_{p.contact.kn, p.contact.kt, p.contact.friction,
+               p.contact.friction_model == "critical_load" ? p.contact.critical_load : 0.0},
       lubrication_{p.fluid.viscosity, p.lubrication.h_cut, p.lubrication.h_min},
       repulsion_(engine::repulsion_model(p)),
       lubrication_on_(p.lubrication.enabled),

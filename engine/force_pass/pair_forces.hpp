@@ -22,11 +22,12 @@
 namespace densa::engine {
 
 enum PairState : std::uint8_t {
-  kPairApart = 0,        // beyond every cutoff
-  kPairLubrication = 1,  // within the lubrication cutoff, not touching
-  kPairContact = 2,      // touching (lubrication at h_min a' acts too, when enabled)
-  kPairSliding = 4,      // flag on a contact at the Coulomb limit
-  kPairRepulsion = 8,    // flag: within the repulsion's range h_R (docs/model.md, "Forces")
+  kPairApart = 0,               // beyond every cutoff
+  kPairLubrication = 1,         // within the lubrication cutoff, not touching
+  kPairContact = 2,             // touching (lubrication at h_min a' acts too, when enabled)
+  kPairSliding = 4,             // flag on a contact at the Coulomb limit
+  kPairRepulsion = 8,           // flag: within the repulsion's range h_R (docs/model.md, "Forces")
+  kPairBelowCriticalLoad = 16,  // flag on a contact without friction: F_n <= F_CL
 };
 
 struct PairSum {

@@ -126,7 +126,8 @@ struct PairLoop {
       const ContactForce cf = contact_force(contact, g, du, dt, history[k]);
       f_contact = cf.normal + cf.tangential;
       f_tangential += cf.tangential;
-      state = static_cast<std::uint8_t>(kPairContact | (cf.sliding ? kPairSliding : 0));
+      state = static_cast<std::uint8_t>(kPairContact | (cf.sliding ? kPairSliding : 0) |
+                                        (cf.below_critical_load ? kPairBelowCriticalLoad : 0));
       const double ov = -g.h / g.a_min;
       if (ov > worst) worst = ov;
     } else {

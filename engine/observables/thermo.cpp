@@ -94,20 +94,23 @@ ThermoSample compute_thermo(const Simulation& sim) {
   s.pressure_active = pressure_of(st.active);
 
   const auto& pf = sim.forces().pair_forces();
-  std::size_t contacts = 0, sliding = 0;
+  std::size_t contacts = 0, sliding = 0, frictionless = 0;
   for (std::uint8_t state : pf.state) {
     if (state & kPairContact) {
       ++contacts;
       if (state & kPairSliding) ++sliding;
+      if (state & kPairBelowCriticalLoad) ++frictionless;
     }
   }
   const double n = static_cast<double>(sim.particles().size());
   s.z = 2.0 * static_cast<double>(contacts) / n;
-  s.n_fc = prm.contact.friction > 0.0 ? s.z : 0.0;
-  // The constraint-counting convention of dry granular matter: only the contacts under the
-  // Coulomb limit hold a tangential constraint (docs/model.md, "Stress and observables").
-  s.z_nonsliding =
-      prm.contact.friction > 0.0 ? 2.0 * static_cast<double>(contacts - sliding) / n : 0.0;
+  // Frictional contacts: all of them with constant friction (mu_p > 0), those above F_CL with the
+  // critical load model.
+  const std::size_t frictional = prm.contact.friction > 0.0 ? contacts - frictionless : 0;
+  s.n_fc = 2.0 * static_cast<double>(frictional) / n;
+  // The constraint-counting convention of dry granular matter: only the frictional contacts under
+  // the Coulomb limit hold a tangential constraint (docs/model.md, "Stress and observables").
+  s.z_nonsliding = 2.0 * static_cast<double>(frictional - (frictional > 0 ? sliding : 0)) / n;
   s.sliding_fraction =
       contacts > 0 ? static_cast<double>(sliding) / static_cast<double>(contacts) : undefined;
   s.max_overlap = sim.last_force_stats().max_overlap;

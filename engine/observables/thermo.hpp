@@ -6,8 +6,9 @@
 //   sigma_xy = eta_f rate eta_r (total shear stress); P = -tr(sigma^c + sigma^h + sigma^R)/3;
 //   N1 = s_xx - s_yy, N2 = s_yy - s_zz of sigma^c + sigma^h + sigma^R; mu = sigma_xy / P;
 //   J = eta_f rate/P;
-//   z = 2 N_contacts / N; n_fc = z if mu_p > 0 else 0 (frictional contacts per particle);
-//   z_nonsliding = 2 N_nonsliding / N if mu_p > 0 else 0 (contacts under the Coulomb limit);
+//   z = 2 N_contacts / N; n_fc = 2 N_frictional / N (frictional contacts per particle: all if
+//   mu_p > 0, none if 0, those above F_CL with the critical load model);
+//   z_nonsliding = 2 N_nonsliding / N (frictional contacts under the Coulomb limit);
 //   sliding = fraction of contacts at the Coulomb limit; theta_s (engine/suspension_temperature).
 // A ratio without a denominator is undefined, NaN (docs/model.md "Undefined values"): the
 // viscosities when rate = 0, mu, J and theta_s when P <= 0, the sliding fraction without

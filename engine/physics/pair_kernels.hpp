@@ -196,13 +196,15 @@ inline bool lubrication_force(const PairConstants& c, const PairGeometry& g, con
 struct ContactModel {
   double kn = 1e4;
   double kt = 1e4;
-  double friction = 1.0;  // mu_p
+  double friction = 1.0;       // mu_p
+  double critical_load = 0.0;  // F_CL of the critical load model; 0: constant friction
 };
 
 struct ContactForce {
   Vec3 normal;      // k_n delta n, on i
   Vec3 tangential;  // -k_t xi, on i
   bool sliding = false;
+  bool below_critical_load = false;  // k_n delta <= F_CL: frictionless (critical load model)
 };
 
 // The normal force's magnitude k_n delta, delta = -h the overlap (docs/model.md, "Forces"): the
@@ -232,16 +234,25 @@ inline Vec3 rotate_into_tangent_plane(const Vec3& xi, const Vec3& n) {
 }
 
 // Hookean normal force, tangential spring with history and Coulomb limit
-// |k_t xi| <= mu_p k_n delta (xi rescaled onto the limit when exceeded). Updates xi.
+// |k_t xi| <= mu_p (k_n delta - F_CL) (xi rescaled onto the limit when exceeded). Updates xi.
+// F_CL = 0 is constant friction, |k_t xi| <= mu_p k_n delta. With the critical load model a
+// contact whose spring force k_n delta is at most F_CL is frictionless and its spring erased, on
+// every such step; above F_CL the limit grows from 0, so the force has no jump at the switch
+// (LF-DEM's frictionlaw_criticalload, after Seto, Mari, Morris & Denn, PRL 111, 218301, 2013;
+// docs/model.md, "Forces").
 inline ContactForce contact_force(const ContactModel& m, const PairGeometry& g, const Vec3& du,
                                   double dt, Vec3& xi) {
-  bool sliding = false;
+  bool sliding = false, below_critical_load = false;
+  const double fn = normal_force_magnitude(m, g.h);
   if (m.friction <= 0.0) {
     xi = Vec3{};
+  } else if (fn <= m.critical_load) {
+    xi = Vec3{};
+    below_critical_load = true;
   } else {
     const Vec3 ut = du - dot(du, g.n) * g.n;
     xi = rotate_into_tangent_plane(xi, g.n) + dt * ut;
-    const double ft_max = m.friction * normal_force_magnitude(m, g.h);
+    const double ft_max = m.friction * (fn - m.critical_load);
     const double ft = m.kt * norm(xi);
     if (ft > ft_max) {
       xi *= ft_max / ft;
@@ -250,6 +261,7 @@ inline ContactForce contact_force(const ContactModel& m, const PairGeometry& g, 
   }
   ContactForce out = spring_forces(m, g, xi);
   out.sliding = sliding;
+  out.below_critical_load = below_critical_load;
   return out;
 }
 

@@ -31,7 +31,8 @@ PairCutoff pair_cutoff(const Parameters& p) {
 
 }  // namespace
 
-Simulation::Simulation(const Parameters& p) : params_(p) {
+Simulation::Simulation(const Parameters& p)
+    : params_(p), rate_(p.shear.rate), build_rate_bound_(p.shear.rate) {
   validate(p);
   const PackingResult pack = make_packing(p.system, particles_);
   box_ = LeesEdwardsBox(pack.box_length, p.shear.rate);
@@ -52,7 +53,11 @@ Simulation::Simulation(const Parameters& p) : params_(p) {
 }
 
 Simulation::Simulation(const Parameters& p, ParticleStore particles, double box_length)
-    : params_(p), particles_(std::move(particles)), box_(box_length, p.shear.rate) {
+    : params_(p),
+      particles_(std::move(particles)),
+      box_(box_length, p.shear.rate),
+      rate_(p.shear.rate),
+      build_rate_bound_(p.shear.rate) {
   activity_ = Activity(p.active, static_cast<std::uint64_t>(p.system.seed), p.shear.rate);
   // A store filled field by field (tests) may leave out the unwrapping and the clocks: none
   // counted yet (the unwrapped positions start at the positions), fresh clocks filled on use.
@@ -67,6 +72,14 @@ Simulation::Simulation(const Parameters& p, ParticleStore particles, double box_
   cutoff_ = pair_cutoff(p);
   max_radius_ = 0.0;
   for (double a : particles_.radius) max_radius_ = std::max(max_radius_, a);
+}
+
+void Simulation::set_shear_rate(double rate) {
+  strain_origin_ = strain();
+  time_origin_ = time_;
+  rate_ = rate;
+  box_.set_shear_rate(rate);
+  build_rate_bound_ = std::max(build_rate_bound_, rate);
 }
 
 void Simulation::set_clock(double time, std::int64_t step) {
@@ -122,7 +135,7 @@ bool Simulation::needs_rebuild(double m2) const {
   // affine part rate * r_y * t (|r_y| below the list distance): rebuild before the sum can
   // exceed the skin. m2 = max |non-affine displacement|^2 since the last build.
   const double affine =
-      params_.shear.rate * cutoff_.list_distance(max_radius_, max_radius_) * (time_ - build_time_);
+      build_rate_bound_ * cutoff_.list_distance(max_radius_, max_radius_) * (time_ - build_time_);
   return 2.0 * std::sqrt(m2) + affine > cutoff_.skin;
 }
 
@@ -151,6 +164,7 @@ void Simulation::rebuild_neighbors() {
     displacement[i] = Vec3{};
   }
   build_time_ = time_;
+  build_rate_bound_ = rate_;
   timers_.neighbor += omp_get_wtime() - t0;
 }
 
@@ -190,8 +204,8 @@ void Simulation::advance(bool fuse_next) {
     if (!fuse_next) return;
     forces_.prepare(p, pairs_);  // the masses, for a store just restored
     LeesEdwardsBox next_box = box_;
-    next_box.set_strain(params_.shear.rate * (static_cast<double>(step_ + 1) * dt_));
-    next_drift = Drift::kernel(p, forces_.size_classes(), next_box, dt_, params_.shear.rate);
+    next_box.set_strain(strain_at(static_cast<double>(step_ + 1) * dt_));
+    next_drift = Drift::kernel(p, forces_.size_classes(), next_box, dt_, rate_);
     forces_.fused_drift().arm(&next_drift, drift_result_.data(), params_.run.max_overlap);
   };
   // Whatever happens in this step, the force pass does not keep a pointer to next_drift.
@@ -213,8 +227,8 @@ void Simulation::advance(bool fuse_next) {
     // u += dt/2 F/m, w += dt/2 T/I, r += dt u. Run by the force pass's threads in its parallel
     // region, before the pair pass (engine/force_pass/drift.hpp): one region per step.
     forces_.prepare(p, pairs_);  // the masses, for a store just restored
-    Drift drift(p, forces_.pair_ranges(), forces_.size_classes(), box_, dt_, params_.shear.rate,
-                drift_result_, [this](double max_disp2) { return needs_rebuild(max_disp2); });
+    Drift drift(p, forces_.pair_ranges(), forces_.size_classes(), box_, dt_, rate_, drift_result_,
+                [this](double max_disp2) { return needs_rebuild(max_disp2); });
     // Forces at t(n+1) and, in the same pass, the closing half kick u += dt/2 F/m.
     open_next_step();
     const bool done = forces_.compute_after(drift, last_stats_, p, pairs_, box_, activity_, time_,

@@ -59,7 +59,17 @@ class Simulation {
   void reset_load_balance() { forces_.timing().reset_load_balance(); }
 
   double time() const { return time_; }
-  double strain() const { return params_.shear.rate * time_; }
+  // The accumulated strain: gamma_0 + rate (t - t_0), with (t_0, gamma_0) the time and strain of
+  // the last change of the rate (0, 0 while the rate has not changed: rate t).
+  double strain() const { return strain_at(time_); }
+  // The shear rate of the following steps: shear.rate, until set_shear_rate changes it.
+  double shear_rate() const { return rate_; }
+  // From the next step on, shear at `rate`: the strain goes on from where it is, and the
+  // Lees-Edwards images, the affine flow of the drag and lubrication, the drift and every
+  // rate-based observable follow. Between batches of steps (not inside run_steps). A checkpoint
+  // (io/checkpoint.hpp) holds the configured shear.rate only, so a run whose rate was changed
+  // does not resume as it ran.
+  void set_shear_rate(double rate);
   std::int64_t step_count() const { return step_; }
   double dt() const { return dt_; }
 
@@ -112,6 +122,7 @@ class Simulation {
   // A position or velocity that is not a number after the drift: names the particle.
   [[noreturn]] void throw_non_finite_motion() const;
   bool needs_rebuild(double max_displacement2) const;
+  double strain_at(double t) const { return strain_origin_ + rate_ * (t - time_origin_); }
   void rebuild_neighbors();
   void spatial_sort();
 
@@ -133,6 +144,10 @@ class Simulation {
   double dt_ = 0.0;
   double time_ = 0.0;
   double build_time_ = 0.0;
+  double rate_ = 0.0;           // the shear rate of the steps
+  double strain_origin_ = 0.0;  // the strain at time_origin_, the last change of the rate
+  double time_origin_ = 0.0;
+  double build_rate_bound_ = 0.0;  // the largest rate since the last neighbour build
   double max_radius_ = 0.0;
   std::int64_t step_ = 0;
   bool pair_detail_ = true;

@@ -29,7 +29,7 @@ void add_particles(const engine::Simulation& sim, ParticleFrame& out) {
   out.type.resize(n);
   out.active.resize(n);
   out.coordination.assign(n, 0);
-  const double rate = sim.params().shear.rate;
+  const double rate = sim.shear_rate();
   const auto& act = sim.activity();
   const bool on = act.on_at(sim.time());
   const double runs = act.runs_since_start(sim.time());

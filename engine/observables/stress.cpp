@@ -35,7 +35,7 @@ StressParts compute_stress(const Simulation& sim) {
   double sum_a3 = 0.0;
   for (double a : p.radius) sum_a3 += a * a * a;
   const double eta = sim.params().fluid.viscosity;
-  const double rate = sim.params().shear.rate;
+  const double rate = sim.shear_rate();
   const double d = inv_v * (20.0 / 3.0) * M_PI * eta * sum_a3 * 0.5 * rate;
   s.drag(0, 1) = s.drag(1, 0) = d;
   // The swim stress: each active force with the particle's unwrapped displacement since its

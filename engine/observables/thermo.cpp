@@ -57,7 +57,7 @@ double& thermo_field(ThermoSample& s, std::size_t column) { return s.*(kColumns[
 std::vector<Vec3> nonaffine_velocities(const Simulation& sim) {
   const auto& p = sim.particles();
   std::vector<Vec3> v(p.size());
-  const double rate = sim.params().shear.rate;
+  const double rate = sim.shear_rate();
   for (std::size_t i = 0; i < p.size(); ++i)
     v[i] = nonaffine_velocity(p.velocity[i], p.position[i], rate);
   return v;
@@ -71,7 +71,7 @@ ThermoSample compute_thermo(const Simulation& sim) {
   s.strain = sim.strain();
   s.time = sim.time();
   const StressParts st = compute_stress(sim);
-  const double eta = prm.fluid.viscosity, rate = prm.shear.rate;
+  const double eta = prm.fluid.viscosity, rate = sim.shear_rate();
   const double scale = rate > 0.0 ? 1.0 / (eta * rate) : undefined;
   s.eta_r_contact = st.contact(0, 1) * scale;
   s.eta_r_hydro = (st.hydro(0, 1) + st.drag(0, 1)) * scale;

@@ -41,6 +41,7 @@ class LeesEdwardsBox {
   double length() const { return length_; }
   double volume() const { return length_ * length_ * length_; }
   double shear_rate() const { return shear_rate_; }
+  void set_shear_rate(double rate) { shear_rate_ = rate; }
   double offset() const { return offset_; }
   // Set the offset from the accumulated strain: offset = (strain * L) mod L, and the whole
   // turns (strain * L - offset) / L it has made.

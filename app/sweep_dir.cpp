@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <ctime>
 #include <fstream>
 #include <iostream>
@@ -69,6 +70,32 @@ std::optional<nlohmann::json> read_manifest(const fs::path& dir) {
     if (!r.is_object() || !r.contains("dir") || !r["dir"].is_string())
       throw InputError(fmt::format("'{}': a run without a 'dir'", f.string()));
   return m;
+}
+
+nlohmann::json with_recognised_configs(nlohmann::json old, const SweepSpec& spec,
+                                       const fs::path& dir) {
+  for (auto& entry : old["runs"]) {
+    const std::string run_dir = entry.value("dir", "");
+    const auto r = std::find_if(spec.runs.begin(), spec.runs.end(),
+                                [&](const SweepRun& s) { return s.dir == run_dir; });
+    if (r == spec.runs.end() || entry.value("config_hash", "") == hex64(r->config_hash)) continue;
+    const fs::path file = dir / run_dir / "config.toml";
+    std::ifstream in(file);
+    if (!in) continue;
+    std::ostringstream text;
+    text << in.rdbuf();
+    try {
+      engine::Parameters on_disk = io::parse_config(text.str(), file.string(), {});
+      // The run writes its config.toml with the thread count and prefetch it ran with.
+      on_disk.run.threads = r->params.run.threads;
+      on_disk.run.prefetch = r->params.run.prefetch;
+      if (io::config_to_json(on_disk) == io::config_to_json(r->params))
+        entry["config_hash"] = hex64(r->config_hash);
+    } catch (const InputError&) {
+      // not this sweep's run: its hash stays, and the difference is reported
+    }
+  }
+  return old;
 }
 
 std::optional<std::uint64_t> manifest_hash(const nlohmann::json& manifest, const std::string& dir) {

@@ -26,6 +26,13 @@ std::optional<nlohmann::json> read_manifest(const std::filesystem::path& dir);
 // same configs).
 std::string manifest_difference(const nlohmann::json& old, const nlohmann::json& now);
 
+// The manifest `old` of directory `dir`, with each run's config hash replaced by this sweep's
+// where the hashes differ but the run's config.toml there reads as the same parameters: a config
+// written by a densa that had fewer keys (config.toml lists every key), whose runs are those of
+// this sweep with the new keys at their defaults, the physics they ran.
+nlohmann::json with_recognised_configs(nlohmann::json old, const SweepSpec& spec,
+                                       const std::filesystem::path& dir);
+
 // The config hash the manifest records for run `dir` (nullopt: not in it).
 std::optional<std::uint64_t> manifest_hash(const nlohmann::json& manifest, const std::string& dir);
 

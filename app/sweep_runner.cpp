@@ -47,7 +47,8 @@ struct FoundDir {
 
 // A directory holding something else than this sweep is refused (without --force) before
 // anything is written.
-FoundDir check_sweep_dir(const fs::path& out, const nlohmann::json& manifest, bool force) {
+FoundDir check_sweep_dir(const fs::path& out, const SweepSpec& spec, const nlohmann::json& manifest,
+                         bool force) {
   FoundDir found;
   found.existed = fs::exists(out);
   if (!found.existed) return found;
@@ -55,6 +56,7 @@ FoundDir check_sweep_dir(const fs::path& out, const nlohmann::json& manifest, bo
     throw InputError(fmt::format("--out '{}' exists and is not a directory", out.string()));
   found.manifest = read_manifest(out);
   if (found.manifest) {
+    found.manifest = with_recognised_configs(std::move(*found.manifest), spec, out);
     const std::string diff = manifest_difference(*found.manifest, manifest);
     if (!diff.empty() && !force)
       throw InputError(fmt::format(
@@ -202,7 +204,7 @@ int sweep_command(const SweepArgs& a) {
   std::error_code ec;
   const fs::path out = fs::absolute(a.out.empty() ? default_out(spec) : fs::path(a.out), ec);
   const nlohmann::json manifest = sweep_manifest(spec);
-  const FoundDir found = check_sweep_dir(out, manifest, a.force);
+  const FoundDir found = check_sweep_dir(out, spec, manifest, a.force);
   if (a.slurm && !a.dry_run && find_on_path("sbatch").empty())
     throw InputError(
         "--slurm: 'sbatch' is not on PATH (is this a SLURM login node?); nothing created, nothing "

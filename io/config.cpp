@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <toml++/toml.h>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -255,12 +256,16 @@ nlohmann::json config_to_json(const Parameters& p_in) {
 
 std::string config_to_toml(const Parameters& p) {
   const nlohmann::json j = config_to_json(p);
+  // The sections in the order of the key table (io/config_key_table.cpp), each once.
+  std::vector<std::string> sections;
+  for (const auto& k : keys())
+    if (std::find(sections.begin(), sections.end(), k.section) == sections.end())
+      sections.emplace_back(k.section);
   std::string out;
-  for (const char* section : {"system", "fluid", "contact", "lubrication", "shear", "active", "run",
-                              "output", "analysis"}) {
+  for (const std::string& section : sections) {
     out += fmt::format("[{}]\n", section);
     for (const auto& k : keys()) {
-      if (std::string(k.section) != section) continue;
+      if (k.section != section) continue;
       const auto& v = j[section][k.name];
       std::string s;
       if (v.is_array()) {

@@ -4,6 +4,7 @@
 
 #include "engine/errors.hpp"
 #include "io/config.hpp"
+#include "io/config_key_table.hpp"
 
 namespace densa {
 namespace {
@@ -81,6 +82,40 @@ TEST(Config, RoundTripsThroughTomlAndJson) {
   EXPECT_EQ(io::physics_hash(p), io::physics_hash(q));
   p.contact.kn = 5;
   EXPECT_NE(io::physics_hash(p), io::physics_hash(q));
+}
+
+// config.toml is what a resumed run and every run of a sweep read back: each key of the table,
+// set away from its default, comes back from it.
+TEST(Config, EveryKeyOfTheTableRoundTripsThroughToml) {
+  engine::Parameters p;
+  for (const auto& k : io::config_table::keys()) {
+    void* f = k.field(p);
+    switch (k.kind) {
+      case io::config_table::Kind::integer:
+        *static_cast<std::int64_t*>(f) += 3;
+        break;
+      case io::config_table::Kind::real:
+        *static_cast<double*>(f) += 0.375;
+        break;
+      case io::config_table::Kind::boolean:
+        *static_cast<bool*>(f) = !*static_cast<bool*>(f);
+        break;
+      case io::config_table::Kind::string:
+        *static_cast<std::string*>(f) += "_x";
+        break;
+      case io::config_table::Kind::pair: {
+        auto* r = static_cast<io::config_table::PairRef*>(f);
+        *r->a += 0.125;
+        *r->b += 0.25;
+        break;
+      }
+    }
+  }
+  const auto q = io::parse_config(io::config_to_toml(p), "roundtrip", {});
+  EXPECT_EQ(io::config_to_json(q), io::config_to_json(p));
+  for (const auto& k : io::config_table::keys())
+    EXPECT_EQ(io::config_to_json(q)[k.section][k.name], io::config_to_json(p)[k.section][k.name])
+        << k.section << "." << k.name;
 }
 
 }  // namespace

@@ -58,6 +58,13 @@ if(DENSA_PYTHON)
   add_test(NAME ReadmeTable.MatchesCommittedTable
            COMMAND ${DENSA_PYTHON} readme_table.py readme_table.csv --check ${PROJECT_SOURCE_DIR}/README.md
            WORKING_DIRECTORY ${DENSA_README_DIR})
+  # The flow curves of docs/thickening.md.
+  set(DENSA_THICKENING_DIR ${PROJECT_SOURCE_DIR}/examples/thickening)
+  add_test(NAME Thickening.Pytest
+           COMMAND ${DENSA_PYTHON} -m pytest -q -p no:cacheprovider test_flow_curve.py
+           WORKING_DIRECTORY ${DENSA_THICKENING_DIR})
+  set_tests_properties(Thickening.Pytest PROPERTIES
+                       ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
   execute_process(COMMAND ${DENSA_PYTHON} -m flake8 --version RESULT_VARIABLE densa_flake8_rc
                   OUTPUT_QUIET ERROR_QUIET)
   if(densa_flake8_rc EQUAL 0)
@@ -65,6 +72,8 @@ if(DENSA_PYTHON)
              WORKING_DIRECTORY ${DENSA_PAPER_DIR})
     add_test(NAME ReadmeTable.Flake8 COMMAND ${DENSA_PYTHON} -m flake8
              WORKING_DIRECTORY ${DENSA_README_DIR})
+    add_test(NAME Thickening.Flake8 COMMAND ${DENSA_PYTHON} -m flake8
+             WORKING_DIRECTORY ${DENSA_THICKENING_DIR})
   else()
     message(WARNING "flake8 is not installed: examples/paper is not linted "
                     "(bash .ci/install-deps.sh installs it)")

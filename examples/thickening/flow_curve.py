@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
-"""Flow curves of the shear-thickening model (docs/thickening.md): eta_r against sigma/sigma_0
-from the `densa collect` table of a sweep through the repulsion's F_R0 at a fixed rate.
+"""Flow curves of the shear-thickening models (docs/thickening.md): eta_r against sigma/sigma_0
+from the `densa collect` table of a sweep through the repulsion's F_R0 (or the critical load F_CL)
+at a fixed rate.
 
     flow_curve.py TABLE.csv [--plot OUT.png] [--small-radius A_S]
 
-sigma_0 = F_R0 / (6 pi a_s^2), the stress scale of Mari, Seto, Morris & Denn (J. Rheol. 58,
-1693, 2014) with the repulsion's amplitude F_R0 and the small radius a_s, so that
-sigma / sigma_0 = 6 pi a_s^2 sigma_xy / F_R0. With F_R0 swept at a fixed rate, each run is one
-point of the curve. Prints one line per run (phi, F_R0, sigma/sigma_0, eta_r and its error, its
+sigma_0 = F_0 / (6 pi a_s^2), the stress scale of Mari, Seto, Morris & Denn (J. Rheol. 58,
+1693, 2014) with the force scale F_0 (the repulsion's amplitude F_R0, or F_CL for a table that
+sweeps contact.critical_load and has no repulsion) and the small radius a_s, so that
+sigma / sigma_0 = 6 pi a_s^2 sigma_xy / F_0. With F_0 swept at a fixed rate, each run is one
+point of the curve. Prints one line per run (phi, F_0, sigma/sigma_0, eta_r and its error, its
 contact, lubrication and repulsion parts, z and n_fc) and, with --plot, draws eta_r against
 sigma/sigma_0 on log axes, one curve per phi (and C_a, F_a when the table varies them). A run
 that is not `done`, or a table without the columns, is an error (exit 2).
@@ -18,12 +20,22 @@ import sys
 
 import pandas as pd
 
-NEEDED = ("status", "system.phi", "repulsion.force", "sigma_xy_mean", "eta_r_mean", "eta_r_err")
+NEEDED = ("status", "system.phi", "sigma_xy_mean", "eta_r_mean", "eta_r_err")
+
+
+def force_scale(table):
+    """The column of the force scale F_0: repulsion.force, else contact.critical_load."""
+    if "repulsion.force" in table.columns:
+        return "repulsion.force"
+    if "contact.critical_load" in table.columns:
+        return "contact.critical_load"
+    raise ValueError("the table has no column repulsion.force or contact.critical_load")
 
 
 def flow_curve(table, small_radius=1.0):
-    """The table with sigma_over_sigma0 = 6 pi a_s^2 sigma_xy / F_R0, sorted by it within each
-    state; ValueError for missing columns, a run not done or F_R0 <= 0."""
+    """The table with force_scale, the F_0 of each run, and sigma_over_sigma0 =
+    6 pi a_s^2 sigma_xy / F_0, sorted by it within each state; ValueError for missing columns, a
+    run not done or F_0 <= 0."""
     missing = [c for c in NEEDED if c not in table.columns]
     if missing:
         raise ValueError("the table has no column " + ", ".join(missing))
@@ -31,16 +43,18 @@ def flow_curve(table, small_radius=1.0):
     if len(not_done):
         names = not_done["dir"] if "dir" in not_done.columns else not_done.index
         raise ValueError("runs not done: " + ", ".join(map(str, names)))
-    if (table["repulsion.force"] <= 0).any():
-        raise ValueError("a run without the repulsion (repulsion.force <= 0) has no sigma_0")
+    scale = force_scale(table)
+    if (table[scale] <= 0).any():
+        raise ValueError(f"a run with {scale} <= 0 has no sigma_0")
     out = table.copy()
+    out["force_scale"] = out[scale]
     out["sigma_over_sigma0"] = (6 * math.pi * small_radius**2 * out["sigma_xy_mean"]
-                                / out["repulsion.force"])
+                                / out["force_scale"])
     return out.sort_values(state_columns(out) + ["sigma_over_sigma0"]).reset_index(drop=True)
 
 
 def state_columns(table):
-    """The columns besides F_R0 that tell the curves apart: phi, and C_a, F_a, tau_p, mu_p and
+    """The columns besides F_0 that tell the curves apart: phi, and C_a, F_a, tau_p, mu_p and
     the friction model where the table has them."""
     candidates = ["system.phi", "active.fraction", "active.force", "active.persistence",
                   "contact.friction", "contact.friction_model"]
@@ -53,7 +67,7 @@ def describe(curve):
             "eta_r_repulsion_mean": "eta_R", "z_mean": "z", "n_fc_mean": "n_fc"}
     lines = []
     for _, r in curve.iterrows():
-        parts = [f"phi = {r['system.phi']:.3f}", f"F_R0 = {r['repulsion.force']:.4g}",
+        parts = [f"phi = {r['system.phi']:.3f}", f"F_0 = {r['force_scale']:.4g}",
                  f"sigma/sigma_0 = {r['sigma_over_sigma0']:.3g}",
                  f"eta_r = {r['eta_r_mean']:.4g} ± {r['eta_r_err']:.2g}"]
         parts += [f"{name} = {r[c]:.3g}" for c, name in cols.items() if c in curve.columns]
@@ -76,7 +90,7 @@ def plot(curve, out):
                     capsize=2, label=label)
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel(r"$\sigma/\sigma_0$, $\sigma_0 = F_{R0}/(6\pi a_s^2)$")
+    ax.set_xlabel(r"$\sigma/\sigma_0$, $\sigma_0 = F_0/(6\pi a_s^2)$")
     ax.set_ylabel(r"$\eta_r$")
     ax.legend(fontsize=8)
     fig.tight_layout()

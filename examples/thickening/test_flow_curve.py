@@ -49,6 +49,15 @@ def test_a_run_not_done_a_missing_column_or_no_repulsion_is_refused():
     t.loc[0, "repulsion.force"] = 0.0
     with pytest.raises(ValueError, match="sigma_0"):
         flow_curve.flow_curve(t)
+    with pytest.raises(ValueError, match="critical_load"):
+        flow_curve.flow_curve(table().drop(columns="repulsion.force"))
+
+
+def test_the_critical_load_is_the_force_scale_of_a_table_without_the_repulsion():
+    t = table().rename(columns={"repulsion.force": "contact.critical_load"})
+    c = flow_curve.flow_curve(t)
+    assert c["force_scale"].tolist() == [1.0, 0.1, 0.01]
+    assert c["sigma_over_sigma0"].iloc[-1] == pytest.approx(6 * math.pi * 4.0)
 
 
 def test_main_prints_each_run_and_draws_the_figure(tmp_path, capsys):

@@ -48,9 +48,13 @@ def _twin(table, quantities, ylabel, log_y):
         if ref is not None and math.isfinite(ref[0]):
             ax.axhline(ref[0], color="black", linestyle=dash, linewidth=0.9,
                        label=f"{name}, passive")
-    ax.set_xscale("log")
-    top.set_xscale("log")
-    if log_y:
+    # Log axes only over data: a log axis without a positive value fails when the figure is
+    # drawn (a table of a sweep still running may hold one scan, or none).
+    if not fs.empty:
+        ax.set_xscale("log")
+    if not ts.empty:
+        top.set_xscale("log")
+    if log_y and not fs.empty:
         ax.set_yscale("log")
     ax.set_xlabel(f"{style.LABELS['active.force']} ($\\tau_p$ = {TAU_OF_FORCE_SCAN:g})",
                   color="red")
@@ -88,7 +92,8 @@ def plot_c(table):
     ref = passive_value(table, "xi")
     if ref is not None and math.isfinite(ref[0]):
         ax.axhline(ref[0], color="grey", linestyle="--", linewidth=0.8, label="passive")
-    ax.set_xscale("log")
+    if not fs.empty:
+        ax.set_xscale("log")
     ax.set_xlabel(f"{style.LABELS['active.force']} ($\\tau_p$ = {TAU_OF_FORCE_SCAN:g})")
     ax.set_ylabel(style.LABELS["xi"])
     ax.legend(loc="best")

@@ -35,6 +35,18 @@ def test_every_panel_of_every_reduced_sweep_is_drawn_as_png_and_pdf(tmp_path, sw
     assert set(fits) == {p.name for p in select(sweep) if p.fit is not None}
 
 
+@pytest.mark.parametrize("sweep", [s for s in sweeps() if s != "fig4b"])
+def test_every_panel_is_drawn_from_the_table_of_a_sweep_that_has_run_one_state(tmp_path, sweep):
+    # All but the first run not done: a scan, or a whole axis of a panel, without data (a log
+    # axis without a positive value fails when the figure is drawn).
+    _, df = table_for(tmp_path, sweep)  # its number of runs
+    table = tmp_path / f"{sweep}_reduced.csv"
+    fake_table(sweep_file(sweep, True), table, failed=len(df) - 1)
+    assert cli.main(["plot", sweep, str(table), "--out", str(tmp_path / "fig")]) == 0
+    for panel in select(sweep):
+        assert (tmp_path / "fig" / f"{panel.name}.png").is_file()
+
+
 def test_fig4b_reads_each_runs_thermo_from_the_runs_directory_or_next_to_the_table(tmp_path):
     table, df = table_for(tmp_path, "fig4b")
     runs = tmp_path / "sweep_out"

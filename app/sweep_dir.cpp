@@ -79,20 +79,15 @@ nlohmann::json with_recognised_configs(nlohmann::json old, const SweepSpec& spec
     const auto r = std::find_if(spec.runs.begin(), spec.runs.end(),
                                 [&](const SweepRun& s) { return s.dir == run_dir; });
     if (r == spec.runs.end() || entry.value("config_hash", "") == hex64(r->config_hash)) continue;
-    const fs::path file = dir / run_dir / "config.toml";
-    std::ifstream in(file);
-    if (!in) continue;
-    std::ostringstream text;
-    text << in.rdbuf();
     try {
-      engine::Parameters on_disk = io::parse_config(text.str(), file.string(), {});
+      engine::Parameters on_disk = io::load_config((dir / run_dir / "config.toml").string(), {});
       // The run writes its config.toml with the thread count and prefetch it ran with.
       on_disk.run.threads = r->params.run.threads;
       on_disk.run.prefetch = r->params.run.prefetch;
       if (io::config_to_json(on_disk) == io::config_to_json(r->params))
         entry["config_hash"] = hex64(r->config_hash);
     } catch (const InputError&) {
-      // not this sweep's run: its hash stays, and the difference is reported
+      // no config.toml, or not this sweep's run: its hash stays, and the difference is reported
     }
   }
   return old;

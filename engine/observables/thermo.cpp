@@ -110,7 +110,8 @@ ThermoSample compute_thermo(const Simulation& sim) {
   s.n_fc = 2.0 * static_cast<double>(frictional) / n;
   // The constraint-counting convention of dry granular matter: only the frictional contacts under
   // the Coulomb limit hold a tangential constraint (docs/model.md, "Stress and observables").
-  s.z_nonsliding = 2.0 * static_cast<double>(frictional - (frictional > 0 ? sliding : 0)) / n;
+  // (a sliding contact is a frictional one: only those reach the Coulomb limit)
+  s.z_nonsliding = 2.0 * static_cast<double>(frictional - sliding) / n;
   s.sliding_fraction =
       contacts > 0 ? static_cast<double>(sliding) / static_cast<double>(contacts) : undefined;
   s.max_overlap = sim.last_force_stats().max_overlap;
